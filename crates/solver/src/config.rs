@@ -1,0 +1,185 @@
+//! Solver settings, kept apart from the problem (diffsol-style).
+
+use serde::{Deserialize, Serialize};
+
+use crate::SolverError;
+
+/// A tolerance: one value for every component, or one per component.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Tol {
+    Scalar(f64),
+    Vector(Vec<f64>),
+}
+
+impl Tol {
+    pub(crate) fn resolve<const N: usize>(&self, field: &'static str) -> Result<[f64; N], SolverError> {
+        let out = match self {
+            Tol::Scalar(x) => [*x; N],
+            Tol::Vector(v) => {
+                if v.len() != N {
+                    return Err(SolverError::InvalidConfig {
+                        field,
+                        reason: format!("has {} components, the problem has {N}", v.len()),
+                    });
+                }
+                let mut a = [0.0; N];
+                a.copy_from_slice(v);
+                a
+            }
+        };
+        if out.iter().any(|x| !x.is_finite() || *x < 0.0) {
+            return Err(SolverError::InvalidConfig {
+                field,
+                reason: format!("must be finite and >= 0, got {self:?}"),
+            });
+        }
+        Ok(out)
+    }
+}
+
+/// Settings of the Rodas integrator.
+///
+/// The local error of a step is measured in Hairer's scaled RMS norm
+/// `err = sqrt(1/n Σ (e_i / (atol_i + rtol_i max(|y0_i|, |y1_i|)))²)` (Hairer & Wanner II,
+/// Sect. IV.8, Eq. (8.21)) and a step is accepted when `err ≤ 1`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    pub rtol: Tol,
+    pub atol: Tol,
+    /// Relative tolerance on the tangent columns (integrated with the state when tangents are
+    /// attached). Tangents are re-normalised often, so their entries are O(1).
+    pub tangent_rtol: f64,
+    pub tangent_atol: f64,
+    /// Put the tangent columns inside the error norm. Without it, an L-stable method damps
+    /// fast unstable tangent directions that the state's error never sees (issue #3's trap).
+    pub tangent_error_control: bool,
+    /// First step; `None` chooses it by Hairer's starting-step algorithm (Hairer, Nørsett &
+    /// Wanner I, Sect. II.4).
+    pub h0: Option<f64>,
+    /// Smallest step allowed, relative to `max(1, |t|)`: below it the integration fails with
+    /// [`SolverError::StepSizeTooSmall`].
+    pub h_min_rel: f64,
+    pub h_max: f64,
+    /// Most step attempts over the solver's life.
+    pub max_steps: u64,
+    /// Step-size controller: `h_new = h · clamp(safety · err^(-β1) · err_prev^(β2), fac_min, fac_max)`.
+    pub safety: f64,
+    pub fac_min: f64,
+    pub fac_max: f64,
+    /// PI exponents (Gustafsson; Hairer & Wanner II Sect. IV.8 and Söderlind 2002). With the
+    /// embedded order 3 error estimate `err ~ h⁴`: `β1 = 0.7/4`, `β2 = 0.4/4`.
+    pub beta1: f64,
+    pub beta2: f64,
+    /// Take every step with this size and no error control (for convergence-order tests).
+    pub fixed_step: Option<f64>,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            rtol: Tol::Scalar(1e-8),
+            atol: Tol::Scalar(1e-10),
+            tangent_rtol: 1e-6,
+            tangent_atol: 1e-6,
+            tangent_error_control: true,
+            h0: None,
+            h_min_rel: 1e-14,
+            h_max: f64::INFINITY,
+            max_steps: 1_000_000_000,
+            safety: 0.9,
+            fac_min: 0.2,
+            fac_max: 6.0,
+            beta1: 0.7 / 4.0,
+            beta2: 0.4 / 4.0,
+            fixed_step: None,
+        }
+    }
+}
+
+impl Config {
+    pub fn with_rtol(mut self, rtol: f64) -> Self {
+        self.rtol = Tol::Scalar(rtol);
+        self
+    }
+    pub fn with_atol(mut self, atol: f64) -> Self {
+        self.atol = Tol::Scalar(atol);
+        self
+    }
+    pub fn with_rtol_vec(mut self, rtol: Vec<f64>) -> Self {
+        self.rtol = Tol::Vector(rtol);
+        self
+    }
+    pub fn with_atol_vec(mut self, atol: Vec<f64>) -> Self {
+        self.atol = Tol::Vector(atol);
+        self
+    }
+    pub fn with_tangent_tol(mut self, rtol: f64, atol: f64) -> Self {
+        self.tangent_rtol = rtol;
+        self.tangent_atol = atol;
+        self
+    }
+    pub fn with_tangent_error_control(mut self, on: bool) -> Self {
+        self.tangent_error_control = on;
+        self
+    }
+    pub fn with_h0(mut self, h0: f64) -> Self {
+        self.h0 = Some(h0);
+        self
+    }
+    pub fn with_h_max(mut self, h_max: f64) -> Self {
+        self.h_max = h_max;
+        self
+    }
+    pub fn with_max_steps(mut self, n: u64) -> Self {
+        self.max_steps = n;
+        self
+    }
+    pub fn with_fixed_step(mut self, h: f64) -> Self {
+        self.fixed_step = Some(h);
+        self
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), SolverError> {
+        let bad = |field: &'static str, reason: String| Err(SolverError::InvalidConfig { field, reason });
+        let pos = |x: f64| x.is_finite() && x > 0.0;
+        if let Tol::Scalar(r) = self.rtol {
+            if !pos(r) {
+                return bad("rtol", format!("must be finite and > 0, got {r}"));
+            }
+        }
+        if !pos(self.tangent_rtol) {
+            return bad("tangent_rtol", format!("must be finite and > 0, got {}", self.tangent_rtol));
+        }
+        if !(self.tangent_atol.is_finite() && self.tangent_atol >= 0.0) {
+            return bad("tangent_atol", format!("must be finite and >= 0, got {}", self.tangent_atol));
+        }
+        if let Some(h0) = self.h0 {
+            if !pos(h0) {
+                return bad("h0", format!("must be finite and > 0, got {h0}"));
+            }
+        }
+        if let Some(h) = self.fixed_step {
+            if !pos(h) {
+                return bad("fixed_step", format!("must be finite and > 0, got {h}"));
+            }
+        }
+        if !(self.h_max > 0.0) {
+            return bad("h_max", format!("must be > 0, got {}", self.h_max));
+        }
+        if !(self.h_min_rel.is_finite() && self.h_min_rel > 0.0) {
+            return bad("h_min_rel", format!("must be finite and > 0, got {}", self.h_min_rel));
+        }
+        if !(self.safety > 0.0 && self.safety <= 1.0) {
+            return bad("safety", format!("must be in (0, 1], got {}", self.safety));
+        }
+        if !(self.fac_min > 0.0 && self.fac_min < 1.0 && self.fac_max > 1.0 && self.fac_max.is_finite()) {
+            return bad("fac_min/fac_max", format!("need 0 < fac_min < 1 < fac_max, got {} and {}", self.fac_min, self.fac_max));
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps", "must be >= 1".into());
+        }
+        Ok(())
+    }
+}

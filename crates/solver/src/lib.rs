@@ -1,0 +1,51 @@
+//! # peel-solver: an adaptive L-stable Rosenbrock integrator for small stiff systems
+//!
+//! Integrates autonomous problems `M y' = f(y)` (constant mass matrix `M`, possibly singular:
+//! index-1 DAEs) with **Rodas4** (Hairer & Wanner, *Solving ODEs II*, Sect. VI.4): six stages,
+//! order 4, L-stable and stiffly accurate, an embedded order-3 error estimate, and an order-3
+//! dense output. Each step solves six linear systems with one LU of
+//!
+//! ```text
+//! W = M/(hγ) − J(y0),   γ = 1/4,
+//! ```
+//!
+//! so it needs the exact Jacobian but no Newton iteration.
+//!
+//! With tangent columns attached ([`Rodas::set_tangents`]) it integrates the variational
+//! system `M Y' = J(y) Y` together with the state, as one Rosenbrock step of the augmented
+//! system whose Jacobian is block lower triangular,
+//!
+//! ```text
+//! J_aug = [ J        0 ]
+//!         [ ∂(JY)/∂y J ],
+//! ```
+//!
+//! so the augmented step still needs only the `N × N` LU. The coupling block uses the
+//! Jacobian's derivative ([`Problem::jacobian_derivative_inplace`]); the tangent columns can be
+//! put inside the error control ([`Config::tangent_error_control`]), which keeps fast unstable
+//! tangent directions from being damped by the method where `|hλ| ≫ 1`.
+//!
+//! ## Map
+//! - [`Problem`]: the problem trait (`rhs_inplace`, `jacobian_inplace`, domain errors).
+//! - [`Config`]: tolerances (per component), step limits, controller; [`Tol`].
+//! - [`Rodas`]: the integrator: [`Rodas::step`], [`Rodas::integrate_to`],
+//!   [`Rodas::dense_output`]; [`Stats`] counts the work.
+//! - [`events`]: zero crossings of a function of the state, located on the dense output.
+//! - [`problems`]: the standard test problems shared by tests and benches.
+//! - [`SolverError`]: why an integration stopped.
+
+mod config;
+mod error;
+pub mod events;
+pub mod linalg;
+mod problem;
+pub mod problems;
+mod rodas;
+mod solver;
+mod stats;
+
+pub use config::{Config, Tol};
+pub use error::SolverError;
+pub use problem::{OutOfDomain, Problem};
+pub use solver::{Rodas, StepOutcome};
+pub use stats::Stats;

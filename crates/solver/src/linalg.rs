@@ -1,0 +1,108 @@
+//! Fixed-size dense LU with partial pivoting.
+//!
+//! At the sizes of this project (n = 4 for the tape model) faer's per-call overhead is about
+//! five times a whole hand-written 4×4 LU (`shared/notes/linear-algebra.md`, re-measured in
+//! `benches/step.rs`), so the per-step linear algebra is fixed-size code on the stack.
+
+/// `A = P L U` stored in place (Golub & Van Loan, Alg. 3.4.1).
+#[derive(Debug, Clone, Copy)]
+pub struct Lu<const N: usize> {
+    lu: [[f64; N]; N],
+    perm: [usize; N],
+}
+
+impl<const N: usize> Lu<N> {
+    pub const fn zeroed() -> Self {
+        Lu { lu: [[0.0; N]; N], perm: [0; N] }
+    }
+
+    /// Factor `a`; `false` when a pivot is zero or not finite.
+    #[inline]
+    pub fn factor(&mut self, a: &[[f64; N]; N]) -> bool {
+        self.lu = *a;
+        for i in 0..N {
+            self.perm[i] = i;
+        }
+        for k in 0..N {
+            let mut p = k;
+            let mut max = self.lu[k][k].abs();
+            for i in k + 1..N {
+                let v = self.lu[i][k].abs();
+                if v > max {
+                    max = v;
+                    p = i;
+                }
+            }
+            if max == 0.0 || !max.is_finite() {
+                return false;
+            }
+            if p != k {
+                self.lu.swap(p, k);
+                self.perm.swap(p, k);
+            }
+            let inv = 1.0 / self.lu[k][k];
+            for i in k + 1..N {
+                let l = self.lu[i][k] * inv;
+                self.lu[i][k] = l;
+                if l != 0.0 {
+                    for j in k + 1..N {
+                        self.lu[i][j] -= l * self.lu[k][j];
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// Solve `A x = b`, `b` overwritten by `x`.
+    #[inline]
+    pub fn solve(&self, b: &mut [f64; N]) {
+        let mut x = [0.0; N];
+        for i in 0..N {
+            let mut s = b[self.perm[i]];
+            for j in 0..i {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s;
+        }
+        for i in (0..N).rev() {
+            let mut s = x[i];
+            for j in i + 1..N {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s / self.lu[i][i];
+        }
+        *b = x;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_a_pivoting_system() {
+        // A needs a row swap at the first pivot; x = (1, 2, 3).
+        let a = [[0.0, 2.0, 1.0], [1.0, 1.0, 1.0], [4.0, -1.0, 2.0]];
+        let x = [1.0, 2.0, 3.0];
+        let mut b = [0.0; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                b[i] += a[i][j] * x[j];
+            }
+        }
+        let mut lu = Lu::<3>::zeroed();
+        assert!(lu.factor(&a));
+        lu.solve(&mut b);
+        for i in 0..3 {
+            assert!((b[i] - x[i]).abs() < 1e-14, "{b:?}");
+        }
+    }
+
+    #[test]
+    fn reports_singular() {
+        let a = [[1.0, 2.0], [2.0, 4.0]];
+        let mut lu = Lu::<2>::zeroed();
+        assert!(!lu.factor(&a));
+    }
+}

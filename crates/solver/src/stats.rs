@@ -1,0 +1,34 @@
+use serde::{Deserialize, Serialize};
+
+/// Work counters of an integration (diffsol/Hairer style).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Stats {
+    /// Step attempts (accepted + rejected).
+    pub n_steps: u64,
+    pub n_accepted: u64,
+    /// Rejected by the error test or because a stage left the domain.
+    pub n_rejected: u64,
+    /// Of `n_rejected`, those where a stage left the domain (e.g. `v <= 0`).
+    pub n_domain_rejections: u64,
+    pub n_rhs: u64,
+    pub n_jac: u64,
+    /// Evaluations of the Jacobian's derivative (tangent integration only).
+    pub n_jac_derivative: u64,
+    pub n_lu: u64,
+    /// Triangular solves with one right-hand side.
+    pub n_solve: u64,
+}
+
+impl std::ops::AddAssign for Stats {
+    fn add_assign(&mut self, o: Stats) {
+        self.n_steps += o.n_steps;
+        self.n_accepted += o.n_accepted;
+        self.n_rejected += o.n_rejected;
+        self.n_domain_rejections += o.n_domain_rejections;
+        self.n_rhs += o.n_rhs;
+        self.n_jac += o.n_jac;
+        self.n_jac_derivative += o.n_jac_derivative;
+        self.n_lu += o.n_lu;
+        self.n_solve += o.n_solve;
+    }
+}
