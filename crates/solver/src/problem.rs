@@ -37,6 +37,14 @@ pub trait Problem<const N: usize> {
         unimplemented!("this problem does not provide the derivative of its Jacobian")
     }
 
+    /// `trace(∂f/∂y)`: the local rate of phase-space volume change, whose time average equals
+    /// the sum of all Lyapunov exponents (Liouville). Override when cheaper than the Jacobian.
+    fn jacobian_trace(&self, y: &[f64; N]) -> Result<f64, OutOfDomain> {
+        let mut j = [[0.0; N]; N];
+        self.jacobian_inplace(y, &mut j)?;
+        Ok((0..N).map(|i| j[i][i]).sum())
+    }
+
     /// Whether [`Problem::jacobian_derivative_inplace`] is implemented.
     fn has_jacobian_derivative(&self) -> bool {
         false
