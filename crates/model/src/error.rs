@@ -1,0 +1,23 @@
+//! The crate's one error type.
+
+/// What can go wrong when building or analysing a model.
+///
+/// Leaving the state domain during integration is *not* a `ModelError`: the
+/// [`peel_solver::Problem`] methods answer it with [`peel_solver::OutOfDomain`], which the
+/// integrator treats as "reject the step", not as a failure.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// A parameter or constant has a value for which the model is not defined.
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidParameter {
+        /// The parameter, in words and with the paper's symbol (e.g. `"inertia I"`).
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// Why it was rejected.
+        reason: &'static str,
+    },
+    /// faer's eigenvalue solver did not converge on the Jacobian at the fixed point.
+    #[error("eigenvalue solver failed on the fixed-point Jacobian: {0}")]
+    Eigen(String),
+}
