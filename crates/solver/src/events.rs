@@ -117,3 +117,55 @@ impl<G: Fn(&[f64; N]) -> f64, const N: usize> EventDetector<G, N> {
         (b, y)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problems::DampedRotation;
+    use crate::{Config, Problem, StepOutcome};
+
+    /// On y' = A y with a closed-form solution, every rising zero of y1 is located to far
+    /// below the tolerance: compare with a bisection on the exact solution.
+    #[test]
+    fn crossings_match_the_exact_solution() {
+        let p = DampedRotation::default();
+        let y0 = p.initial();
+        let cfg = Config::default().with_rtol(1e-10).with_atol(1e-12);
+        let mut s = Rodas::new(&p, cfg, 0.0, y0).unwrap();
+        s.set_stop_time(8.0).unwrap();
+        let mut ev = EventDetector::new(|y: &[f64; 2]| y[0], Direction::Rising);
+        ev.prime(&s);
+        let mut found = vec![];
+        while s.step().unwrap() == StepOutcome::Stepped {
+            if let Some(c) = ev.check(&s) {
+                found.push(c.t);
+                assert!(c.rising);
+            }
+        }
+        // Exact rising zeros by scanning and bisecting the closed form.
+        let g = |t: f64| p.exact(t)[0];
+        let mut exact = vec![];
+        let n = 80_000;
+        for i in 0..n {
+            let (a, b) = (8.0 * i as f64 / n as f64, 8.0 * (i + 1) as f64 / n as f64);
+            if g(a) < 0.0 && g(b) >= 0.0 {
+                let (mut lo, mut hi) = (a, b);
+                for _ in 0..100 {
+                    let m = 0.5 * (lo + hi);
+                    if g(m) < 0.0 {
+                        lo = m
+                    } else {
+                        hi = m
+                    }
+                }
+                exact.push(hi);
+            }
+        }
+        assert!(exact.len() >= 2, "{exact:?}");
+        assert_eq!(found.len(), exact.len(), "found {found:?}, exact {exact:?}");
+        for (f, e) in found.iter().zip(&exact) {
+            assert!((f - e).abs() < 1e-8, "crossing at {f}, exact {e}");
+        }
+        let _ = p.jacobian_trace(&y0);
+    }
+}

@@ -1,0 +1,32 @@
+# Thin layer over cargo. `just --list` shows the recipes.
+
+# Build the release binary.
+build:
+    cargo build --release
+
+# The CI test command (release-speed numerics), then the known classifications.
+test:
+    cargo test --workspace --profile ci
+    cargo run --profile ci --quiet -- check
+
+# Long convergence runs kept out of CI (#[ignore]).
+test-long:
+    cargo test --workspace --profile ci -- --ignored --nocapture
+
+# Format and lint as CI expects.
+lint:
+    cargo fmt --all -- --check
+    cargo clippy --workspace --all-targets -- -D warnings
+
+# Benchmarks; figures go to BENCHMARKS.md by hand, with the machine.
+bench:
+    cargo bench -p peel-solver --bench step
+    cargo bench -p peel-lyapunov --bench lyapunov
+
+# The embedded quick sweep (README default).
+sweep-quick:
+    cargo run --release -- sweep
+
+# The paper's Fig. 5 grid (64 points; about an hour on 2 cores).
+sweep-paper:
+    cargo run --release -- sweep sweeps/paper-fig5.json
