@@ -22,7 +22,6 @@ use std::hint::black_box;
 use std::time::Instant;
 
 const T_TRANSIENT: f64 = 20.0;
-const T_TANGENT_TRANSIENT: f64 = 10.0;
 
 fn config(tangent_control: bool) -> Config {
     Config::default()
@@ -76,19 +75,16 @@ fn diff(a: &Stats, b: &Stats) -> Stats {
     }
 }
 
-fn run(model: &TapeModel, y_att: [f64; 4], t_measure: f64, case: Case) -> Run {
+fn run(model: &TapeModel, y_att: [f64; 4], t_tan: f64, t_measure: f64, case: Case) -> Run {
     let cfg = config(case.tangent_control);
     let t0 = T_TRANSIENT;
     if case.k == 0 {
         // Same window as the tangent runs: after the (untimed) tangent-transient time.
         let mut s = Rodas::new(model, cfg, t0, y_att).unwrap();
-        s.integrate_to(t0 + T_TANGENT_TRANSIENT).unwrap();
+        s.integrate_to(t0 + t_tan).unwrap();
         let st0 = *s.stats();
         let start = Instant::now();
-        black_box(
-            s.integrate_to(t0 + T_TANGENT_TRANSIENT + t_measure)
-                .unwrap(),
-        );
+        black_box(s.integrate_to(t0 + t_tan + t_measure).unwrap());
         let wall = start.elapsed().as_secs_f64();
         return Run {
             wall,
@@ -100,11 +96,10 @@ fn run(model: &TapeModel, y_att: [f64; 4], t_measure: f64, case: Case) -> Run {
     let solver = Rodas::new(model, cfg, t0, y_att).unwrap();
     let block_len = t_measure / settings.n_blocks as f64 * (1.0 - 1e-9);
     let mut tr = Tracker::new(solver, case.k, settings.tau, block_len).unwrap();
-    tr.set_stop_time(t0 + T_TANGENT_TRANSIENT).unwrap();
+    tr.set_stop_time(t0 + t_tan).unwrap();
     while tr.step().unwrap() == StepOutcome::Stepped {}
     tr.start_measuring();
-    tr.set_stop_time(t0 + T_TANGENT_TRANSIENT + t_measure)
-        .unwrap();
+    tr.set_stop_time(t0 + t_tan + t_measure).unwrap();
     let st0 = *tr.solver().stats();
     let start = Instant::now();
     while tr.step().unwrap() == StepOutcome::Stepped {}
@@ -122,7 +117,13 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
-fn bench_point(label: &str, (i, m, v): (f64, f64, f64), t_measure: f64, repeats: usize) {
+fn bench_point(
+    label: &str,
+    (i, m, v): (f64, f64, f64),
+    t_tan: f64,
+    t_measure: f64,
+    repeats: usize,
+) {
     let model = TapeModel::new(Params::new(i, m, v).unwrap()).unwrap();
     let mut y0 = model.fixed_point();
     y0[3] *= 1.01;
@@ -142,7 +143,7 @@ fn bench_point(label: &str, (i, m, v): (f64, f64, f64), t_measure: f64, repeats:
     let mut results: Vec<Option<Run>> = (0..cases.len()).map(|_| None).collect();
     for r in 0..repeats {
         for (c, case) in cases.iter().enumerate() {
-            let out = run(&model, y_att, t_measure, *case);
+            let out = run(&model, y_att, t_tan, t_measure, *case);
             eprintln!(
                 "[{label} repeat {r}] {:<24} {:>9.3} s wall, {} accepted",
                 case.name(),
@@ -159,8 +160,8 @@ fn bench_point(label: &str, (i, m, v): (f64, f64, f64), t_measure: f64, repeats:
     }
 
     println!(
-        "\n== {label}: (I, m, V) = ({i:e}, {m:e}, {v}), measured T = {t_measure} s, \
-         median of {repeats} runs =="
+        "\n== {label}: (I, m, V) = ({i:e}, {m:e}, {v}), tangent transient {t_tan} s, \
+         measured T = {t_measure} s, median of {repeats} runs =="
     );
     println!(
         "| case | accepted steps | attempts | steps/sim s | wall (s) median [min, max] | ns/step | wall / state only | wall per sim s (ms) |"
@@ -212,17 +213,36 @@ fn bench_point(label: &str, (i, m, v): (f64, f64, f64), t_measure: f64, repeats:
 
 fn main() {
     let full = std::env::args().any(|a| a == "--bench");
-    let (t1, t2, repeats) = if full {
+    let (t1, t2, tt1, tt2, repeats) = if full {
         (
             env_f64("PEEL_LYAP_T1", 100.0),
             env_f64("PEEL_LYAP_T2", 10.0),
+            env_f64("PEEL_LYAP_TT1", 10.0),
+            env_f64("PEEL_LYAP_TT2", 1.0),
             env_f64("PEEL_LYAP_REPEATS", 3.0) as usize,
         )
     } else {
-        (0.5, 0.05, 1)
+        (0.5, 0.01, 0.5, 0.01, 1)
     };
+    let points = std::env::var("PEEL_LYAP_POINTS").unwrap_or_else(|_| "1,2".into());
     let start = Instant::now();
-    bench_point("tape_I1e-2_m1e-1_V1", (1e-2, 0.1, 1.0), t1, repeats.max(1));
-    bench_point("tape_I1e-3_m1e-4_V1", (1e-3, 1e-4, 1.0), t2, repeats.max(1));
+    if points.contains('1') {
+        bench_point(
+            "tape_I1e-2_m1e-1_V1",
+            (1e-2, 0.1, 1.0),
+            tt1,
+            t1,
+            repeats.max(1),
+        );
+    }
+    if points.contains('2') {
+        bench_point(
+            "tape_I1e-3_m1e-4_V1",
+            (1e-3, 1e-4, 1.0),
+            tt2,
+            t2,
+            repeats.max(1),
+        );
+    }
     eprintln!("total {:.1} s", start.elapsed().as_secs_f64());
 }

@@ -85,13 +85,21 @@ impl Settings {
         if self.k == 0 || self.k > n {
             return bad("k", format!("must be in 1..={n}, got {}", self.k));
         }
-        for (name, v) in [("transient", self.transient), ("tangent_transient", self.tangent_transient), ("tau", self.tau), ("history_dt", self.history_dt)] {
+        for (name, v) in [
+            ("transient", self.transient),
+            ("tangent_transient", self.tangent_transient),
+            ("tau", self.tau),
+            ("history_dt", self.history_dt),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(name, format!("must be finite and >= 0, got {v}"));
             }
         }
         if !(self.t_measure.is_finite() && self.t_measure > 0.0) {
-            return bad("t_measure", format!("must be finite and > 0, got {}", self.t_measure));
+            return bad(
+                "t_measure",
+                format!("must be finite and > 0, got {}", self.t_measure),
+            );
         }
         if self.n_blocks < 2 {
             return bad("n_blocks", format!("must be >= 2, got {}", self.n_blocks));
@@ -144,7 +152,11 @@ pub fn kaplan_yorke(exps: &[f64]) -> f64 {
     let mut sum = 0.0;
     for (j, &l) in exps.iter().enumerate() {
         if sum + l < 0.0 {
-            return if l == 0.0 { j as f64 } else { j as f64 + sum / l.abs() };
+            return if l == 0.0 {
+                j as f64
+            } else {
+                j as f64 + sum / l.abs()
+            };
         }
         sum += l;
     }
@@ -175,7 +187,11 @@ pub struct Tracker<'a, P: Problem<N>, const N: usize> {
 
 impl<P: Problem<N>, const N: usize> std::fmt::Debug for Tracker<'_, P, N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Tracker").field("solver", &self.solver).field("k", &self.k).field("measuring", &self.measuring).finish()
+        f.debug_struct("Tracker")
+            .field("solver", &self.solver)
+            .field("k", &self.k)
+            .field("measuring", &self.measuring)
+            .finish()
     }
 }
 
@@ -197,12 +213,23 @@ pub fn initial_tangents<const N: usize>(k: usize) -> Vec<[f64; N]> {
 impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
     /// Start from the solver's current state with `k` tangent columns; `block_len` is the
     /// duration of one block for the standard errors.
-    pub fn new(mut solver: Rodas<'a, P, N>, k: usize, tau: f64, block_len: f64) -> Result<Self, LyapunovError> {
+    pub fn new(
+        mut solver: Rodas<'a, P, N>,
+        k: usize,
+        tau: f64,
+        block_len: f64,
+    ) -> Result<Self, LyapunovError> {
         if k == 0 || k > N {
-            return Err(LyapunovError::InvalidSettings { field: "k", reason: format!("must be in 1..={N}, got {k}") });
+            return Err(LyapunovError::InvalidSettings {
+                field: "k",
+                reason: format!("must be in 1..={N}, got {k}"),
+            });
         }
         if !(block_len.is_finite() && block_len > 0.0) {
-            return Err(LyapunovError::InvalidSettings { field: "block_len", reason: format!("must be > 0, got {block_len}") });
+            return Err(LyapunovError::InvalidSettings {
+                field: "block_len",
+                reason: format!("must be > 0, got {block_len}"),
+            });
         }
         solver.set_tangents(&initial_tangents::<N>(k))?;
         let t = solver.t();
@@ -272,8 +299,17 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
                 let tr = match self.solver.problem().jacobian_trace(&y) {
                     Ok(tr) => tr,
                     Err(_) => {
-                        let y_end = if g < 0.5 { *self.solver.y_prev() } else { *self.solver.y() };
-                        self.solver.problem().jacobian_trace(&y_end).map_err(|_| SolverError::OutOfDomain { t: b, y: y_end.to_vec() })?
+                        let y_end = if g < 0.5 {
+                            *self.solver.y_prev()
+                        } else {
+                            *self.solver.y()
+                        };
+                        self.solver.problem().jacobian_trace(&y_end).map_err(|_| {
+                            SolverError::OutOfDomain {
+                                t: b,
+                                y: y_end.to_vec(),
+                            }
+                        })?
                     }
                 };
                 s += 0.5 * h * tr;
@@ -316,7 +352,11 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
     pub fn running(&self, out: &mut [f64]) {
         let t = self.t_measured();
         for j in 0..self.k {
-            out[j] = if t > 0.0 { self.log_sum[j] / t } else { f64::NAN };
+            out[j] = if t > 0.0 {
+                self.log_sum[j] / t
+            } else {
+                f64::NAN
+            };
         }
     }
 
@@ -332,7 +372,12 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
             return f64::NAN;
         }
         let mean = self.blocks.iter().map(|b| b[j]).sum::<f64>() / nb as f64;
-        let var = self.blocks.iter().map(|b| (b[j] - mean).powi(2)).sum::<f64>() / (nb - 1) as f64;
+        let var = self
+            .blocks
+            .iter()
+            .map(|b| (b[j] - mean).powi(2))
+            .sum::<f64>()
+            / (nb - 1) as f64;
         (var / nb as f64).sqrt()
     }
 
@@ -413,13 +458,20 @@ pub fn spectrum<P: Problem<N>, const N: usize>(
         let t = tr.solver().t();
         if settings.history_dt > 0.0 && t >= next_hist {
             tr.running(&mut running);
-            history.push(HistoryPoint { t: tr.t_measured(), exponents: running.clone() });
+            history.push(HistoryPoint {
+                t: tr.t_measured(),
+                exponents: running.clone(),
+            });
             next_hist += settings.history_dt;
         }
         if let Some(obs) = observer.as_deref_mut() {
             if t >= next_report || out == StepOutcome::ReachedStop {
                 tr.running(&mut running);
-                obs(Progress { t: t - t0, t_total, running: &running });
+                obs(Progress {
+                    t: t - t0,
+                    t_total,
+                    running: &running,
+                });
                 next_report = t + report_dt;
             }
         }
@@ -463,7 +515,10 @@ pub fn floquet<P: Problem<N>, G: Fn(&[f64; N]) -> f64 + Copy, const N: usize>(
     t_max: f64,
 ) -> Result<Floquet, LyapunovError> {
     if crossings == 0 {
-        return Err(LyapunovError::InvalidSettings { field: "crossings", reason: "must be >= 1".into() });
+        return Err(LyapunovError::InvalidSettings {
+            field: "crossings",
+            reason: "must be >= 1".into(),
+        });
     }
     let mut s = Rodas::new(problem, cfg.clone(), t0, y0)?;
     s.set_stop_time(t0 + t_max)?;
@@ -491,15 +546,35 @@ pub fn floquet<P: Problem<N>, G: Fn(&[f64; N]) -> f64 + Copy, const N: usize>(
     let y_t = m.integrate_to(start.t + period)?;
     stats += *m.stats();
     let scale = start.y.iter().fold(1.0f64, |a, x| a.max(x.abs()));
-    let closure = y_t.iter().zip(start.y.iter()).fold(0.0f64, |a, (p, q)| a.max((p - q).abs())) / scale;
+    let closure = y_t
+        .iter()
+        .zip(start.y.iter())
+        .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()))
+        / scale;
     let cols = m.tangents();
     // Monodromy matrix: column c is the tangent started from e_c.
     let mono = faer::Mat::<f64>::from_fn(N, N, |i, j| cols[j][i]);
     let ev = mono
         .eigenvalues()
-        .map_err(|e| LyapunovError::InvalidSettings { field: "monodromy", reason: format!("eigenvalues failed: {e:?}") })?;
+        .map_err(|e| LyapunovError::InvalidSettings {
+            field: "monodromy",
+            reason: format!("eigenvalues failed: {e:?}"),
+        })?;
     let mut mult: Vec<(f64, f64)> = ev.iter().map(|z| (z.re, z.im)).collect();
-    mult.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)).then(b.1.total_cmp(&a.1)));
-    let exponents = mult.iter().map(|&(re, im)| re.hypot(im).ln() / period).collect();
-    Ok(Floquet { period, multipliers: mult, exponents, closure, stats })
+    mult.sort_by(|a, b| {
+        b.0.hypot(b.1)
+            .total_cmp(&a.0.hypot(a.1))
+            .then(b.1.total_cmp(&a.1))
+    });
+    let exponents = mult
+        .iter()
+        .map(|&(re, im)| re.hypot(im).ln() / period)
+        .collect();
+    Ok(Floquet {
+        period,
+        multipliers: mult,
+        exponents,
+        closure,
+        stats,
+    })
 }

@@ -23,9 +23,7 @@ pub fn qr_in_place<const N: usize>(cols: &mut [[f64; N]], r_diag: &mut [f64]) {
         let alpha = if x0 >= 0.0 { -norm } else { norm };
         r_diag[j] = norm;
         let mut v = [0.0; N];
-        for i in j..N {
-            v[i] = cols[j][i];
-        }
+        v[j..].copy_from_slice(&cols[j][j..]);
         v[j] -= alpha;
         let vnorm2 = norm2 - x0 * x0 + (x0 - alpha) * (x0 - alpha);
         let beta = if vnorm2 > 0.0 { 2.0 / vnorm2 } else { 0.0 };
@@ -68,7 +66,11 @@ mod tests {
 
     #[test]
     fn reproduces_a_matrix_and_is_orthonormal() {
-        let a: [[f64; 4]; 3] = [[1.0, 2.0, 0.5, -1.0], [0.3, -0.7, 2.0, 0.1], [1.0, 1.0, 1.0, 1.00001]];
+        let a: [[f64; 4]; 3] = [
+            [1.0, 2.0, 0.5, -1.0],
+            [0.3, -0.7, 2.0, 0.1],
+            [1.0, 1.0, 1.0, 1.00001],
+        ];
         let mut q = a;
         let mut r = [0.0; 3];
         qr_in_place(&mut q, &mut r);
@@ -84,7 +86,8 @@ mod tests {
         assert!((r[0] - n0).abs() < 1e-14);
         // Volume: Π |R_jj| = sqrt(det(AᵀA)).
         let g = |i: usize, j: usize| (0..4).map(|n| a[i][n] * a[j][n]).sum::<f64>();
-        let det = g(0, 0) * (g(1, 1) * g(2, 2) - g(1, 2) * g(2, 1)) - g(0, 1) * (g(1, 0) * g(2, 2) - g(1, 2) * g(2, 0))
+        let det = g(0, 0) * (g(1, 1) * g(2, 2) - g(1, 2) * g(2, 1))
+            - g(0, 1) * (g(1, 0) * g(2, 2) - g(1, 2) * g(2, 0))
             + g(0, 2) * (g(1, 0) * g(2, 1) - g(1, 1) * g(2, 0));
         assert!((r[0] * r[1] * r[2] - det.sqrt()).abs() < 1e-12 * det.sqrt());
     }

@@ -10,7 +10,10 @@ use peel_solver::problems::{LinearStiff, Lorenz, Rossler, VanDerPolMu};
 use peel_solver::{Config, Problem, Rodas};
 
 fn tight() -> Config {
-    Config::default().with_rtol(1e-9).with_atol(1e-12).with_tangent_tol(1e-8, 1e-8)
+    Config::default()
+        .with_rtol(1e-9)
+        .with_atol(1e-12)
+        .with_tangent_tol(1e-8, 1e-8)
 }
 
 /// Lorenz (σ = 10, ρ = 28, β = 8/3): (0.9056, 0, −14.5723) (Sprott 2003, App. A; Viswanath
@@ -18,20 +21,43 @@ fn tight() -> Config {
 #[test]
 fn lorenz_spectrum() {
     let p = Lorenz::default();
-    let s = Settings { k: 3, transient: 50.0, tangent_transient: 10.0, t_measure: 4000.0, n_blocks: 20, ..Settings::default() };
+    let s = Settings {
+        k: 3,
+        transient: 50.0,
+        tangent_transient: 10.0,
+        t_measure: 4000.0,
+        n_blocks: 20,
+        ..Settings::default()
+    };
     let sp = spectrum(&p, &tight(), 0.0, p.initial(), &s, None).unwrap();
     let want = [0.9056, 0.0, -14.5723];
     let tol = [0.02, 0.01, 0.05];
     for j in 0..3 {
-        assert!((sp.exponents[j] - want[j]).abs() < tol[j], "λ{} = {} (±{}), want {} ± {}", j + 1, sp.exponents[j], sp.stderr[j], want[j], tol[j]);
+        assert!(
+            (sp.exponents[j] - want[j]).abs() < tol[j],
+            "λ{} = {} (±{}), want {} ± {}",
+            j + 1,
+            sp.exponents[j],
+            sp.stderr[j],
+            want[j],
+            tol[j]
+        );
     }
     let sum: f64 = sp.exponents.iter().sum();
     let exact = -(10.0 + 1.0 + 8.0 / 3.0);
     assert!((sum - exact).abs() < 1e-3, "sum {sum} vs {exact}");
-    assert!((sp.trace_mean - exact).abs() < 1e-9, "trace mean {} vs {exact}", sp.trace_mean);
+    assert!(
+        (sp.trace_mean - exact).abs() < 1e-9,
+        "trace mean {} vs {exact}",
+        sp.trace_mean
+    );
     assert!(sp.liouville_mismatch.unwrap() < 1e-4);
     // Kaplan–Yorke: 2 + 0.9056/14.5723 = 2.062 (Sprott).
-    assert!((sp.kaplan_yorke - 2.062).abs() < 0.003, "D_KY = {}", sp.kaplan_yorke);
+    assert!(
+        (sp.kaplan_yorke - 2.062).abs() < 0.003,
+        "D_KY = {}",
+        sp.kaplan_yorke
+    );
 }
 
 /// Rössler (a = b = 0.2, c = 5.7): λ1 ≈ 0.071 (Sprott 2003 gives 0.0714; Wolf et al. 1985
@@ -39,11 +65,26 @@ fn lorenz_spectrum() {
 #[test]
 fn rossler_leading_exponent_and_liouville() {
     let p = Rossler::default();
-    let s = Settings { k: 3, transient: 200.0, tangent_transient: 50.0, t_measure: 20000.0, ..Settings::default() };
+    let s = Settings {
+        k: 3,
+        transient: 200.0,
+        tangent_transient: 50.0,
+        t_measure: 20000.0,
+        ..Settings::default()
+    };
     let sp = spectrum(&p, &tight(), 0.0, p.initial(), &s, None).unwrap();
-    assert!((sp.exponents[0] - 0.071).abs() < 0.01, "λ1 = {} ± {}", sp.exponents[0], sp.stderr[0]);
+    assert!(
+        (sp.exponents[0] - 0.071).abs() < 0.01,
+        "λ1 = {} ± {}",
+        sp.exponents[0],
+        sp.stderr[0]
+    );
     assert!(sp.exponents[1].abs() < 0.01, "λ2 = {}", sp.exponents[1]);
-    assert!(sp.liouville_mismatch.unwrap() < 1e-4, "mismatch {:?}", sp.liouville_mismatch);
+    assert!(
+        sp.liouville_mismatch.unwrap() < 1e-4,
+        "mismatch {:?}",
+        sp.liouville_mismatch
+    );
 }
 
 /// y' = A y: the exponents are the real parts of A's eigenvalues, exactly (−1, −10, −1e3, −1e4).
@@ -52,11 +93,23 @@ fn linear_system_exponents_are_eigenvalues() {
     let p = LinearStiff::default();
     // Once the tangents have aligned with the Schur vectors of A (the tangent transient),
     // R's diagonal over each interval is exactly exp(λ_j τ).
-    let s = Settings { k: 4, transient: 0.0, tangent_transient: 5.0, t_measure: 5.0, n_blocks: 4, ..Settings::default() };
+    let s = Settings {
+        k: 4,
+        transient: 0.0,
+        tangent_transient: 5.0,
+        t_measure: 5.0,
+        n_blocks: 4,
+        ..Settings::default()
+    };
     let sp = spectrum(&p, &tight(), 0.0, p.initial(), &s, None).unwrap();
     let want = [-1.0, -10.0, -1000.0, -1e4];
     for j in 0..4 {
-        assert!((sp.exponents[j] - want[j]).abs() < 1e-5 * want[j].abs(), "λ{} = {}", j + 1, sp.exponents[j]);
+        assert!(
+            (sp.exponents[j] - want[j]).abs() < 1e-5 * want[j].abs(),
+            "λ{} = {}",
+            j + 1,
+            sp.exponents[j]
+        );
     }
     assert!(sp.liouville_mismatch.unwrap() < 1e-8);
 }
@@ -68,7 +121,14 @@ fn tape_stable_fixed_point_exponents_are_eigenvalue_real_parts() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 0.3).unwrap()).unwrap();
     let st = m.stability().unwrap();
     assert!(st.stable);
-    let s = Settings { k: 4, transient: 0.0, tangent_transient: 2.0, t_measure: 20.0, n_blocks: 4, ..Settings::default() };
+    let s = Settings {
+        k: 4,
+        transient: 0.0,
+        tangent_transient: 2.0,
+        t_measure: 20.0,
+        n_blocks: 4,
+        ..Settings::default()
+    };
     let sp = spectrum(&m, &tight(), 0.0, m.fixed_point(), &s, None).unwrap();
     // Complex pairs give two equal real parts: compare sorted lists.
     let mut re: Vec<f64> = st.eigenvalues.iter().map(|e| e.re).collect();
@@ -76,11 +136,20 @@ fn tape_stable_fixed_point_exponents_are_eigenvalue_real_parts() {
     for j in 0..4 {
         // Over a finite time a complex pair's two QR exponents differ by O(1/T) from the
         // common real part; their mean is exact.
-        assert!((sp.exponents[j] - re[j]).abs() < 0.01 * re[j].abs(), "λ{} = {} vs Re = {}", j + 1, sp.exponents[j], re[j]);
+        assert!(
+            (sp.exponents[j] - re[j]).abs() < 0.01 * re[j].abs(),
+            "λ{} = {} vs Re = {}",
+            j + 1,
+            sp.exponents[j],
+            re[j]
+        );
     }
     let sum_re: f64 = re.iter().sum();
     let sum: f64 = sp.exponents.iter().sum();
-    assert!((sum - sum_re).abs() < 1e-6 * sum_re.abs(), "{sum} vs {sum_re}");
+    assert!(
+        (sum - sum_re).abs() < 1e-6 * sum_re.abs(),
+        "{sum} vs {sum_re}"
+    );
 }
 
 /// Van der Pol (μ = 1) limit cycle: one exponent is 0 (the flow direction), the other
@@ -88,7 +157,13 @@ fn tape_stable_fixed_point_exponents_are_eigenvalue_real_parts() {
 #[test]
 fn van_der_pol_limit_cycle() {
     let p = VanDerPolMu::default();
-    let s = Settings { k: 2, transient: 50.0, tangent_transient: 10.0, t_measure: 2000.0, ..Settings::default() };
+    let s = Settings {
+        k: 2,
+        transient: 50.0,
+        tangent_transient: 10.0,
+        t_measure: 2000.0,
+        ..Settings::default()
+    };
     let sp = spectrum(&p, &tight(), 0.0, p.initial(), &s, None).unwrap();
     assert!(sp.exponents[0].abs() < 2e-3, "λ1 = {}", sp.exponents[0]);
     assert!(sp.exponents[1] < -0.5, "λ2 = {}", sp.exponents[1]);
@@ -96,11 +171,30 @@ fn van_der_pol_limit_cycle() {
     // Floquet: section y1 = 0 upward... (x crosses 0 with x' = y > 0).
     let mut r = Rodas::new(&p, tight(), 0.0, p.initial()).unwrap();
     let y = r.integrate_to(50.0).unwrap();
-    let fl = floquet(&p, &tight(), 50.0, y, |y: &[f64; 2]| y[0], Direction::Rising, 1, 100.0).unwrap();
+    let fl = floquet(
+        &p,
+        &tight(),
+        50.0,
+        y,
+        |y: &[f64; 2]| y[0],
+        Direction::Rising,
+        1,
+        100.0,
+    )
+    .unwrap();
     // Period of the μ = 1 cycle: 6.6632868593 (Hairer, Nørsett & Wanner I, Sect. II.? / standard value).
-    assert!((fl.period - 6.663_286_859).abs() < 1e-6, "T = {}", fl.period);
+    assert!(
+        (fl.period - 6.663_286_859).abs() < 1e-6,
+        "T = {}",
+        fl.period
+    );
     assert!(fl.exponents[0].abs() < 1e-6, "{:?}", fl.exponents);
-    assert!((fl.exponents[1] - sp.exponents[1]).abs() < 0.02 * fl.exponents[1].abs(), "Floquet {} vs QR {}", fl.exponents[1], sp.exponents[1]);
+    assert!(
+        (fl.exponents[1] - sp.exponents[1]).abs() < 0.02 * fl.exponents[1].abs(),
+        "Floquet {} vs QR {}",
+        fl.exponents[1],
+        sp.exponents[1]
+    );
 }
 
 /// The tangent columns must be the derivative of the flow: compare with central differences
@@ -109,12 +203,26 @@ fn van_der_pol_limit_cycle() {
 #[test]
 fn tape_tangents_match_finite_differences_of_the_flow() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
-    let cfg = Config::default().with_rtol(1e-11).with_atol(1e-13).with_tangent_tol(1e-10, 1e-10);
-    let mut r = Rodas::new(&m, cfg.clone(), 0.0, { let mut y = m.fixed_point(); y[3] *= 1.01; y }).unwrap();
+    let cfg = Config::default()
+        .with_rtol(1e-11)
+        .with_atol(1e-13)
+        .with_tangent_tol(1e-10, 1e-10);
+    let mut r = Rodas::new(&m, cfg.clone(), 0.0, {
+        let mut y = m.fixed_point();
+        y[3] *= 1.01;
+        y
+    })
+    .unwrap();
     let y0 = r.integrate_to(5.0).unwrap();
     let t1 = 0.2;
     let mut r = Rodas::new(&m, cfg.clone(), 0.0, y0).unwrap();
-    let id: Vec<[f64; 4]> = (0..4).map(|i| { let mut e = [0.0; 4]; e[i] = 1.0; e }).collect();
+    let id: Vec<[f64; 4]> = (0..4)
+        .map(|i| {
+            let mut e = [0.0; 4];
+            e[i] = 1.0;
+            e
+        })
+        .collect();
     r.set_tangents(&id).unwrap();
     r.integrate_to(t1).unwrap();
     let tan = r.tangents().to_vec();
@@ -130,7 +238,11 @@ fn tape_tangents_match_finite_differences_of_the_flow() {
         let scale = tan[c].iter().fold(0.0f64, |a, x| a.max(x.abs()));
         for i in 0..4 {
             let fd = (p[i] - q[i]) / (2.0 * eps);
-            assert!((fd - tan[c][i]).abs() < 1e-4 * scale, "col {c} row {i}: tangent {} vs FD {fd}", tan[c][i]);
+            assert!(
+                (fd - tan[c][i]).abs() < 1e-4 * scale,
+                "col {c} row {i}: tangent {} vs FD {fd}",
+                tan[c][i]
+            );
         }
     }
     let _ = m.jacobian_trace(&y0).unwrap();
@@ -143,11 +255,22 @@ fn tape_chaotic_point_leading_exponent() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
     let mut y0 = m.fixed_point();
     y0[3] *= 1.01;
-    let s = Settings { k: 1, transient: 100.0, tangent_transient: 10.0, t_measure: 1000.0, ..Settings::default() };
+    let s = Settings {
+        k: 1,
+        transient: 100.0,
+        tangent_transient: 10.0,
+        t_measure: 1000.0,
+        ..Settings::default()
+    };
     let cfg = Config::default().with_rtol(1e-8).with_atol(1e-10);
     let sp = spectrum(&m, &cfg, 0.0, y0, &s, None).unwrap();
     eprintln!("λ1 = {} ± {}", sp.exponents[0], sp.stderr[0]);
-    assert!((sp.exponents[0] - 4.4).abs() < 0.15, "λ1 = {} ± {}", sp.exponents[0], sp.stderr[0]);
+    assert!(
+        (sp.exponents[0] - 4.4).abs() < 0.15,
+        "λ1 = {} ± {}",
+        sp.exponents[0],
+        sp.stderr[0]
+    );
 }
 
 /// Full spectrum at the chaotic point: Liouville holds to 1e-3 and one exponent is within
@@ -158,12 +281,30 @@ fn tape_chaotic_point_full_spectrum_invariants() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
     let mut y0 = m.fixed_point();
     y0[3] *= 1.01;
-    let s = Settings { k: 4, transient: 50.0, tangent_transient: 5.0, t_measure: 60.0, n_blocks: 12, ..Settings::default() };
+    let s = Settings {
+        k: 4,
+        transient: 50.0,
+        tangent_transient: 5.0,
+        t_measure: 60.0,
+        n_blocks: 12,
+        ..Settings::default()
+    };
     let sp = spectrum(&m, &Config::default(), 0.0, y0, &s, None).unwrap();
-    eprintln!("{:?} ± {:?}, mismatch {:?}", sp.exponents, sp.stderr, sp.liouville_mismatch);
-    assert!(sp.liouville_mismatch.unwrap() < 1e-3, "{:?}", sp.liouville_mismatch);
+    eprintln!(
+        "{:?} ± {:?}, mismatch {:?}",
+        sp.exponents, sp.stderr, sp.liouville_mismatch
+    );
+    assert!(
+        sp.liouville_mismatch.unwrap() < 1e-3,
+        "{:?}",
+        sp.liouville_mismatch
+    );
     let zero = (0..4).any(|j| sp.exponents[j].abs() < 3.0 * sp.stderr[j]);
-    assert!(zero, "no exponent within 3σ of zero: {:?} ± {:?}", sp.exponents, sp.stderr);
+    assert!(
+        zero,
+        "no exponent within 3σ of zero: {:?} ± {:?}",
+        sp.exponents, sp.stderr
+    );
     assert!(sp.exponents[0] > 3.0, "λ1 = {}", sp.exponents[0]);
 }
 
@@ -179,15 +320,40 @@ fn tape_periodic_point_qr_and_floquet_agree() {
     let y = r.integrate_to(200.0).unwrap();
     // The flow-direction exponent converges like log(max|f|/min|f|)/T on a cycle: 400 s
     // brings it within 0.01 of 0 (measured: −3.6e-3 ± 1.3e-2 with k = 3).
-    let s = Settings { k: 2, transient: 0.0, tangent_transient: 5.0, t_measure: 400.0, ..Settings::default() };
+    let s = Settings {
+        k: 2,
+        transient: 0.0,
+        tangent_transient: 5.0,
+        t_measure: 400.0,
+        ..Settings::default()
+    };
     let sp = spectrum(&m, &cfg, 200.0, y, &s, None).unwrap();
     assert!(sp.exponents[0].abs() < 0.01, "λ1 = {}", sp.exponents[0]);
     assert!(sp.exponents[1] < 0.0, "{:?}", sp.exponents);
     let v = 4.0;
-    let fl = floquet(&m, &cfg, 200.0, y, move |x: &[f64; 4]| x[3] - v, Direction::Rising, 1, 100.0).unwrap();
+    let fl = floquet(
+        &m,
+        &cfg,
+        200.0,
+        y,
+        move |x: &[f64; 4]| x[3] - v,
+        Direction::Rising,
+        1,
+        100.0,
+    )
+    .unwrap();
     assert!(fl.closure < 1e-6, "orbit does not close: {}", fl.closure);
     assert!(fl.exponents[0].abs() < 1e-4, "{:?}", fl.exponents);
-    assert!((fl.exponents[1] - sp.exponents[1]).abs() < 0.02 * fl.exponents[1].abs() + 0.01, "Floquet {:?} vs QR {:?}", fl.exponents, sp.exponents);
+    assert!(
+        (fl.exponents[1] - sp.exponents[1]).abs() < 0.02 * fl.exponents[1].abs() + 0.01,
+        "Floquet {:?} vs QR {:?}",
+        fl.exponents,
+        sp.exponents
+    );
     // Paper's claim is "simple limit cycle": every non-trivial multiplier inside the unit circle.
-    assert!(fl.exponents[1..].iter().all(|&l| l < -0.1), "{:?}", fl.exponents);
+    assert!(
+        fl.exponents[1..].iter().all(|&l| l < -0.1),
+        "{:?}",
+        fl.exponents
+    );
 }

@@ -12,15 +12,29 @@ fn two_tolerances_agree_at_the_periodic_point() {
     let mut y0 = m.fixed_point();
     y0[3] *= 1.01;
     let run = |rtol: f64| {
-        let mut s = Rodas::new(&m, Config::default().with_rtol(rtol).with_atol(rtol * 1e-2), 0.0, y0).unwrap();
+        let mut s = Rodas::new(
+            &m,
+            Config::default().with_rtol(rtol).with_atol(rtol * 1e-2),
+            0.0,
+            y0,
+        )
+        .unwrap();
         (s.integrate_to(2.0).unwrap(), *s.stats())
     };
     let (a, sa) = run(1e-8);
     let (b, sb) = run(1e-11);
-    eprintln!("rtol 1e-8: {a:?} ({} steps); rtol 1e-11: {b:?} ({} steps)", sa.n_steps, sb.n_steps);
+    eprintln!(
+        "rtol 1e-8: {a:?} ({} steps); rtol 1e-11: {b:?} ({} steps)",
+        sa.n_steps, sb.n_steps
+    );
     for i in 0..4 {
         let scale = b[i].abs().max(1e-3);
-        assert!((a[i] - b[i]).abs() <= 1e-6 * scale, "component {i}: {} vs {}", a[i], b[i]);
+        assert!(
+            (a[i] - b[i]).abs() <= 1e-6 * scale,
+            "component {i}: {} vs {}",
+            a[i],
+            b[i]
+        );
     }
 }
 
@@ -31,5 +45,8 @@ fn start_outside_the_domain_is_an_error() {
     let mut y0 = m.fixed_point();
     y0[3] = -0.1;
     let e = Rodas::new(&m, Config::default(), 0.0, y0).unwrap_err();
-    assert!(matches!(e, peel_solver::SolverError::OutOfDomain { .. }), "{e}");
+    assert!(
+        matches!(e, peel_solver::SolverError::OutOfDomain { .. }),
+        "{e}"
+    );
 }

@@ -13,7 +13,10 @@ pub enum Tol {
 }
 
 impl Tol {
-    pub(crate) fn resolve<const N: usize>(&self, field: &'static str) -> Result<[f64; N], SolverError> {
+    pub(crate) fn resolve<const N: usize>(
+        &self,
+        field: &'static str,
+    ) -> Result<[f64; N], SolverError> {
         let out = match self {
             Tol::Scalar(x) => [*x; N],
             Tol::Vector(v) => {
@@ -142,7 +145,8 @@ impl Config {
     }
 
     pub(crate) fn validate(&self) -> Result<(), SolverError> {
-        let bad = |field: &'static str, reason: String| Err(SolverError::InvalidConfig { field, reason });
+        let bad =
+            |field: &'static str, reason: String| Err(SolverError::InvalidConfig { field, reason });
         let pos = |x: f64| x.is_finite() && x > 0.0;
         if let Tol::Scalar(r) = self.rtol {
             if !pos(r) {
@@ -150,10 +154,16 @@ impl Config {
             }
         }
         if !pos(self.tangent_rtol) {
-            return bad("tangent_rtol", format!("must be finite and > 0, got {}", self.tangent_rtol));
+            return bad(
+                "tangent_rtol",
+                format!("must be finite and > 0, got {}", self.tangent_rtol),
+            );
         }
         if !(self.tangent_atol.is_finite() && self.tangent_atol >= 0.0) {
-            return bad("tangent_atol", format!("must be finite and >= 0, got {}", self.tangent_atol));
+            return bad(
+                "tangent_atol",
+                format!("must be finite and >= 0, got {}", self.tangent_atol),
+            );
         }
         if let Some(h0) = self.h0 {
             if !pos(h0) {
@@ -165,17 +175,30 @@ impl Config {
                 return bad("fixed_step", format!("must be finite and > 0, got {h}"));
             }
         }
-        if !(self.h_max > 0.0) {
+        if self.h_max.is_nan() || self.h_max <= 0.0 {
             return bad("h_max", format!("must be > 0, got {}", self.h_max));
         }
         if !(self.h_min_rel.is_finite() && self.h_min_rel > 0.0) {
-            return bad("h_min_rel", format!("must be finite and > 0, got {}", self.h_min_rel));
+            return bad(
+                "h_min_rel",
+                format!("must be finite and > 0, got {}", self.h_min_rel),
+            );
         }
         if !(self.safety > 0.0 && self.safety <= 1.0) {
             return bad("safety", format!("must be in (0, 1], got {}", self.safety));
         }
-        if !(self.fac_min > 0.0 && self.fac_min < 1.0 && self.fac_max > 1.0 && self.fac_max.is_finite()) {
-            return bad("fac_min/fac_max", format!("need 0 < fac_min < 1 < fac_max, got {} and {}", self.fac_min, self.fac_max));
+        if !(self.fac_min > 0.0
+            && self.fac_min < 1.0
+            && self.fac_max > 1.0
+            && self.fac_max.is_finite())
+        {
+            return bad(
+                "fac_min/fac_max",
+                format!(
+                    "need 0 < fac_min < 1 < fac_max, got {} and {}",
+                    self.fac_min, self.fac_max
+                ),
+            );
         }
         if self.max_steps == 0 {
             return bad("max_steps", "must be >= 1".into());

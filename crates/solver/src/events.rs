@@ -42,7 +42,14 @@ pub struct EventDetector<G, const N: usize> {
 
 impl<G: Fn(&[f64; N]) -> f64, const N: usize> EventDetector<G, N> {
     pub fn new(g: G, direction: Direction) -> Self {
-        EventDetector { g, direction, g_prev: f64::NAN, t_prev: f64::NAN, primed: false, t_tol_rel: 1e-13 }
+        EventDetector {
+            g,
+            direction,
+            g_prev: f64::NAN,
+            t_prev: f64::NAN,
+            primed: false,
+            t_tol_rel: 1e-13,
+        }
     }
 
     /// Start watching from the solver's current state (call after a restart or a jump).

@@ -13,7 +13,10 @@ pub struct Lu<const N: usize> {
 
 impl<const N: usize> Lu<N> {
     pub const fn zeroed() -> Self {
-        Lu { lu: [[0.0; N]; N], perm: [0; N] }
+        Lu {
+            lu: [[0.0; N]; N],
+            perm: [0; N],
+        }
     }
 
     /// Factor `a`; `false` when a pivot is zero or not finite.

@@ -12,7 +12,8 @@
 //! y(t0 + θh) = (1−θ) y0 + θ (y1 + (1−θ)(d1 + θ d2)),  d1 = Σ h2j k_j, d2 = Σ h3j k_j.
 //! ```
 //!
-//! The problem is autonomous, so the `γ_i h² f_t` terms vanish.
+//! The problem is autonomous, so the `γ_i h² f_t` terms vanish. The coefficients are kept
+//! digit for digit as published, trailing zeros included.
 
 /// Number of stages.
 pub(crate) const S: usize = 6;
@@ -21,6 +22,7 @@ pub(crate) const GAMMA: f64 = 0.25;
 
 /// `ALPHA[i][j]`: stage point `X_i = y0 + Σ_j ALPHA[i][j] k_j`. Row 5 is row 4 plus `k_4`,
 /// and the solution adds `k_5` to row 5 (the method is stiffly accurate).
+#[allow(clippy::excessive_precision)]
 pub(crate) const ALPHA: [[f64; S]; S] = {
     let a51 = 1.221224509226641;
     let a52 = 6.019134481288629;
@@ -30,7 +32,14 @@ pub(crate) const ALPHA: [[f64; S]; S] = {
         [0.0; S],
         [1.544, 0.0, 0.0, 0.0, 0.0, 0.0],
         [0.9466785280815826, 0.2557011698983284, 0.0, 0.0, 0.0, 0.0],
-        [3.314825187068521, 2.896124015972201, 0.9986419139977817, 0.0, 0.0, 0.0],
+        [
+            3.314825187068521,
+            2.896124015972201,
+            0.9986419139977817,
+            0.0,
+            0.0,
+            0.0,
+        ],
         [a51, a52, a53, a54, 0.0, 0.0],
         [a51, a52, a53, a54, 1.0, 0.0],
     ]
@@ -40,12 +49,27 @@ pub(crate) const ALPHA: [[f64; S]; S] = {
 pub(crate) const B: [f64; S] = [ALPHA[5][0], ALPHA[5][1], ALPHA[5][2], ALPHA[5][3], 1.0, 1.0];
 
 /// `C[i][j]`, the coefficients of `(1/h) M k_j` in stage `i`.
+#[allow(clippy::excessive_precision)]
 pub(crate) const C: [[f64; S]; S] = [
     [0.0; S],
     [-5.6688, 0.0, 0.0, 0.0, 0.0, 0.0],
     [-2.430093356833875, -0.2063599157091915, 0.0, 0.0, 0.0, 0.0],
-    [-0.1073529058151375, -9.594562251023355, -20.47028614809616, 0.0, 0.0, 0.0],
-    [7.496443313967647, -10.24680431464352, -33.99990352819905, 11.70890893206160, 0.0, 0.0],
+    [
+        -0.1073529058151375,
+        -9.594562251023355,
+        -20.47028614809616,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        7.496443313967647,
+        -10.24680431464352,
+        -33.99990352819905,
+        11.70890893206160,
+        0.0,
+        0.0,
+    ],
     [
         8.083246795921522,
         -7.981132988064893,
@@ -57,6 +81,7 @@ pub(crate) const C: [[f64; S]; S] = [
 ];
 
 /// Dense-output coefficients (Hairer's `rodas.f`, `METH = 1`).
+#[allow(clippy::excessive_precision)]
 pub(crate) const H: [[f64; 5]; 2] = [
     [
         10.12623508344586,
@@ -102,7 +127,10 @@ mod tests {
         assert!((y1 - 1.0).abs() < 1e-12, "y1 = {y1}");
         // The embedded solution (without the last stage) is consistent too.
         let e = u[S - 1];
-        assert!(e.abs() < 1e-12, "error estimate of y' = 1 should vanish, got {e}");
+        assert!(
+            e.abs() < 1e-12,
+            "error estimate of y' = 1 should vanish, got {e}"
+        );
     }
 
     #[test]

@@ -65,10 +65,15 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
         let rtol = cfg.rtol.resolve::<N>("rtol")?;
         let atol = cfg.atol.resolve::<N>("atol")?;
         if rtol.iter().any(|&r| r <= 0.0) {
-            return Err(SolverError::InvalidConfig { field: "rtol", reason: "every component must be > 0".into() });
+            return Err(SolverError::InvalidConfig {
+                field: "rtol",
+                reason: "every component must be > 0".into(),
+            });
         }
         if !t0.is_finite() {
-            return Err(SolverError::InvalidTime { reason: format!("t0 = {t0} is not finite") });
+            return Err(SolverError::InvalidTime {
+                reason: format!("t0 = {t0} is not finite"),
+            });
         }
         if let Some((index, &value)) = y0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(SolverError::InvalidInitialState { index, value });
@@ -76,7 +81,10 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
         let mut fy = [0.0; N];
         problem
             .rhs_inplace(&y0, &mut fy)
-            .map_err(|OutOfDomain| SolverError::OutOfDomain { t: t0, y: y0.to_vec() })?;
+            .map_err(|OutOfDomain| SolverError::OutOfDomain {
+                t: t0,
+                y: y0.to_vec(),
+            })?;
         let mut s = Rodas {
             problem,
             rtol,
@@ -90,7 +98,10 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
             h: 0.0,
             err_prev: 1.0,
             stop: None,
-            stats: Stats { n_rhs: 1, ..Stats::default() },
+            stats: Stats {
+                n_rhs: 1,
+                ..Stats::default()
+            },
             t_prev: t0,
             y_prev: y0,
             d1: [0.0; N],
@@ -113,7 +124,10 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
             return Err(SolverError::NoJacobianDerivative);
         }
         if cols.is_empty() || cols.len() > N {
-            return Err(SolverError::TooManyTangents { requested: cols.len(), dim: N });
+            return Err(SolverError::TooManyTangents {
+                requested: cols.len(),
+                dim: N,
+            });
         }
         let mut t = Box::new(Tangents {
             k: cols.len(),
@@ -147,7 +161,9 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
     /// Do not step past `t_stop`; the step that reaches it lands on it exactly.
     pub fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SolverError> {
         if !(t_stop.is_finite() && t_stop >= self.t) {
-            return Err(SolverError::InvalidTime { reason: format!("stop time {t_stop} is not after t = {}", self.t) });
+            return Err(SolverError::InvalidTime {
+                reason: format!("stop time {t_stop} is not after t = {}", self.t),
+            });
         }
         self.stop = Some(t_stop);
         Ok(())
@@ -235,7 +251,11 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
         }
         let d0 = norm(&self.y, &self.y, self);
         let d1 = norm(&self.fy, &self.y, self);
-        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
         if let Some(ts) = self.stop {
             h0 = h0.min((ts - self.t).abs().max(f64::MIN_POSITIVE));
         }
@@ -274,12 +294,18 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
             self.stats.n_jac += 1;
             self.problem
                 .jacobian_inplace(&self.y, &mut self.jac)
-                .map_err(|OutOfDomain| SolverError::OutOfDomain { t: self.t, y: self.y.to_vec() })?;
+                .map_err(|OutOfDomain| SolverError::OutOfDomain {
+                    t: self.t,
+                    y: self.y.to_vec(),
+                })?;
             if let Some(tan) = self.tan.as_deref_mut() {
                 self.stats.n_jac_derivative += 1;
                 self.problem
                     .jacobian_derivative_inplace(&self.y, &mut tan.dj)
-                    .map_err(|OutOfDomain| SolverError::OutOfDomain { t: self.t, y: self.y.to_vec() })?;
+                    .map_err(|OutOfDomain| SolverError::OutOfDomain {
+                        t: self.t,
+                        y: self.y.to_vec(),
+                    })?;
                 for m in 0..N {
                     for c in 0..tan.k {
                         tan.g[m][c] = mat_vec(&tan.dj[m], &tan.y[c]);
@@ -291,7 +317,10 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
         let mut reject_streak = 0u32;
         loop {
             if self.stats.n_steps >= self.cfg.max_steps {
-                return Err(SolverError::TooManySteps { t: self.t, max_steps: self.cfg.max_steps });
+                return Err(SolverError::TooManySteps {
+                    t: self.t,
+                    max_steps: self.cfg.max_steps,
+                });
             }
             let mut h = self.h.min(self.cfg.h_max);
             let mut last = false;
@@ -315,7 +344,9 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
                     if !fixed {
                         // PI controller (Gustafsson 1991; Hairer & Wanner II, Eq. (IV.8.?)).
                         let err_c = err.max(1e-10);
-                        let mut fac = self.cfg.safety * err_c.powf(-self.cfg.beta1) * self.err_prev.powf(self.cfg.beta2);
+                        let mut fac = self.cfg.safety
+                            * err_c.powf(-self.cfg.beta1)
+                            * self.err_prev.powf(self.cfg.beta2);
                         fac = fac.clamp(self.cfg.fac_min, self.cfg.fac_max);
                         if reject_streak > 0 {
                             fac = fac.min(1.0);
@@ -325,13 +356,18 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
                         self.h = if last { h_new.max(self.h) } else { h_new };
                         self.err_prev = err_c;
                     }
-                    return Ok(if last { StepOutcome::ReachedStop } else { StepOutcome::Stepped });
+                    return Ok(if last {
+                        StepOutcome::ReachedStop
+                    } else {
+                        StepOutcome::Stepped
+                    });
                 }
                 Attempt::Done { err, .. } => {
                     self.stats.n_rejected += 1;
                     reject_streak += 1;
                     let fac = if err.is_finite() {
-                        (self.cfg.safety * err.powf(-1.0 / ORDER as f64)).clamp(self.cfg.fac_min, 1.0)
+                        (self.cfg.safety * err.powf(-1.0 / ORDER as f64))
+                            .clamp(self.cfg.fac_min, 1.0)
                     } else {
                         0.25
                     };
@@ -341,7 +377,10 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
                     if fixed {
                         return Err(match attempt {
                             Attempt::Singular => SolverError::SingularMatrix { t: self.t, h },
-                            _ => SolverError::OutOfDomain { t: self.t, y: self.y.to_vec() },
+                            _ => SolverError::OutOfDomain {
+                                t: self.t,
+                                y: self.y.to_vec(),
+                            },
                         });
                     }
                     if matches!(attempt, Attempt::Domain) {
@@ -535,7 +574,11 @@ impl<P: Problem<N>, const N: usize> std::fmt::Debug for Rodas<'_, P, N> {
 }
 
 enum Attempt<const N: usize> {
-    Done { err: f64, y1: [f64; N], f1: [f64; N] },
+    Done {
+        err: f64,
+        y1: [f64; N],
+        f1: [f64; N],
+    },
     Domain,
     Singular,
 }
@@ -583,11 +626,19 @@ mod tests {
             dy[1] = -2.0 * y[0] - y[1];
             Ok(())
         }
-        fn jacobian_inplace(&self, _y: &[f64; 2], j: &mut [[f64; 2]; 2]) -> Result<(), OutOfDomain> {
+        fn jacobian_inplace(
+            &self,
+            _y: &[f64; 2],
+            j: &mut [[f64; 2]; 2],
+        ) -> Result<(), OutOfDomain> {
             *j = [[-1.0, 2.0], [-2.0, -1.0]];
             Ok(())
         }
-        fn jacobian_derivative_inplace(&self, _y: &[f64; 2], dj: &mut [[[f64; 2]; 2]; 2]) -> Result<(), OutOfDomain> {
+        fn jacobian_derivative_inplace(
+            &self,
+            _y: &[f64; 2],
+            dj: &mut [[[f64; 2]; 2]; 2],
+        ) -> Result<(), OutOfDomain> {
             *dj = [[[0.0; 2]; 2]; 2];
             Ok(())
         }
@@ -613,21 +664,31 @@ mod tests {
         let (e1, e2, e3) = (err(0.04), err(0.02), err(0.01));
         let p1 = (e1 / e2).log2();
         let p2 = (e2 / e3).log2();
-        assert!((3.7..4.4).contains(&p1) && (3.7..4.4).contains(&p2), "orders {p1} {p2} (errors {e1:e} {e2:e} {e3:e})");
+        assert!(
+            (3.7..4.4).contains(&p1) && (3.7..4.4).contains(&p2),
+            "orders {p1} {p2} (errors {e1:e} {e2:e} {e3:e})"
+        );
     }
 
     #[test]
     fn tangents_of_a_linear_problem_are_the_flow_matrix() {
         // For y' = A y, Y(t) = exp(A t) exactly; each tangent column must equal the state
         // solution started from the unit vector, to the tolerance.
-        let cfg = Config::default().with_rtol(1e-10).with_atol(1e-12).with_tangent_tol(1e-10, 1e-12);
+        let cfg = Config::default()
+            .with_rtol(1e-10)
+            .with_atol(1e-12)
+            .with_tangent_tol(1e-10, 1e-12);
         let mut s = Rodas::new(&Spiral, cfg, 0.0, [1.0, 0.5]).unwrap();
         s.set_tangents(&[[1.0, 0.0], [0.0, 1.0]]).unwrap();
         s.integrate_to(1.5).unwrap();
         for (c, e) in [[1.0, 0.0], [0.0, 1.0]].iter().enumerate() {
             let ex = spiral_exact(1.5, *e);
             for i in 0..2 {
-                assert!((s.tangents()[c][i] - ex[i]).abs() < 1e-8, "col {c}: {:?} vs {ex:?}", s.tangents()[c]);
+                assert!(
+                    (s.tangents()[c][i] - ex[i]).abs() < 1e-8,
+                    "col {c}: {:?} vs {ex:?}",
+                    s.tangents()[c]
+                );
             }
         }
     }
@@ -635,7 +696,13 @@ mod tests {
     #[test]
     fn dense_output_matches_step_ends_and_interior() {
         let y0 = [1.0, 0.5];
-        let mut s = Rodas::new(&Spiral, Config::default().with_rtol(1e-9).with_atol(1e-12), 0.0, y0).unwrap();
+        let mut s = Rodas::new(
+            &Spiral,
+            Config::default().with_rtol(1e-9).with_atol(1e-12),
+            0.0,
+            y0,
+        )
+        .unwrap();
         s.set_stop_time(3.0).unwrap();
         let mut worst: f64 = 0.0;
         while s.step().unwrap() == StepOutcome::Stepped {
@@ -664,11 +731,27 @@ mod tests {
 
     #[test]
     fn rejects_bad_configuration() {
-        let e = Rodas::new(&Spiral, Config::default().with_rtol(-1.0), 0.0, [1.0, 0.0]).unwrap_err();
-        assert!(matches!(e, SolverError::InvalidConfig { field: "rtol", .. }), "{e}");
-        let e = Rodas::new(&Spiral, Config::default().with_atol_vec(vec![1.0]), 0.0, [1.0, 0.0]).unwrap_err();
-        assert!(matches!(e, SolverError::InvalidConfig { field: "atol", .. }), "{e}");
+        let e =
+            Rodas::new(&Spiral, Config::default().with_rtol(-1.0), 0.0, [1.0, 0.0]).unwrap_err();
+        assert!(
+            matches!(e, SolverError::InvalidConfig { field: "rtol", .. }),
+            "{e}"
+        );
+        let e = Rodas::new(
+            &Spiral,
+            Config::default().with_atol_vec(vec![1.0]),
+            0.0,
+            [1.0, 0.0],
+        )
+        .unwrap_err();
+        assert!(
+            matches!(e, SolverError::InvalidConfig { field: "atol", .. }),
+            "{e}"
+        );
         let e = Rodas::new(&Spiral, Config::default(), 0.0, [f64::NAN, 0.0]).unwrap_err();
-        assert!(matches!(e, SolverError::InvalidInitialState { index: 0, .. }), "{e}");
+        assert!(
+            matches!(e, SolverError::InvalidInitialState { index: 0, .. }),
+            "{e}"
+        );
     }
 }

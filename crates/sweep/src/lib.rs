@@ -1,0 +1,21 @@
+//! # peel-sweep: classify (I, m, V) points and sweep the I–m plane in parallel
+//!
+//! - [`classify()`]: one point → [`PointResult`] with its [`Class`] and evidence.
+//! - [`definition`]: [`SweepDefinition`], read from a JSON file; its points and fingerprint.
+//! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
+//!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
+//! - [`diagram`]: the phase diagram (`phase-diagram.svg`, `.png`), one panel per V.
+//! - [`SweepError`]: the crate's one error type.
+
+mod classify;
+pub mod definition;
+pub mod diagram;
+mod error;
+mod result;
+pub mod runner;
+
+pub use classify::{classify, ClassifierSettings};
+pub use definition::{Axes, Axis, Range, SweepDefinition};
+pub use error::SweepError;
+pub use result::{Class, PointResult};
+pub use runner::{run, run_with, ClassCounts, Progress, RunOptions, SweepSummary};

@@ -1,0 +1,439 @@
+//! The sweep runner with injected classifiers: resume, torn lines, changed definitions,
+//! failures and panics, and independence from the thread count.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Duration;
+
+use peel_model::Params;
+use peel_sweep::runner::{read_points, read_sweep_file, POINTS_FILE, SUMMARY_FILE};
+use peel_sweep::{
+    diagram, run_with, Class, ClassifierSettings, PointResult, Progress, RunOptions,
+    SweepDefinition, SweepError,
+};
+
+fn tmp(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("sweep-runner")
+        .join(name);
+    let _ = fs::remove_dir_all(&d);
+    for n in 1..5 {
+        let _ = fs::remove_dir_all(format!("{}.old-{n}", d.display()));
+    }
+    fs::create_dir_all(d.parent().unwrap()).unwrap();
+    d
+}
+
+fn def(text: &str) -> SweepDefinition {
+    SweepDefinition::from_json_str(text, "test.json").unwrap()
+}
+
+/// 3 × 3 × 3 = 27 points.
+const DEF: &str = r#"{"name": "t", "axes": {
+    "inertia": {"log": {"from": 1e-4, "to": 1e-2, "count": 3}},
+    "mass": [1e-3, 1e-2, 0.1],
+    "velocity": [1, 2, 6]}}"#;
+
+/// A deterministic fake result for a point.
+fn fake(p: &Params) -> PointResult {
+    let k = ((p.inertia.log10() * 7.0 + p.mass.log10() * 3.0 + p.velocity)
+        .abs()
+        .round() as usize)
+        % 6;
+    let class = [
+        Class::FixedPoint,
+        Class::Periodic,
+        Class::LongPeriodic,
+        Class::QuasiPeriodic,
+        Class::MarginallyChaotic,
+        Class::Chaotic,
+    ][k];
+    PointResult {
+        inertia: p.inertia,
+        mass: p.mass,
+        velocity: p.velocity,
+        class,
+        exponents: vec![p.inertia.ln(), -p.mass, 1.0 / 3.0],
+        stderr: vec![1e-3, 0.0, 0.1],
+        period: Some(p.velocity.sqrt()),
+        section_points: Some(k),
+        t_transient: 100.0 * p.mass,
+        t_measured: 1000.0 / 7.0,
+        liouville_mismatch: Some(1e-9 * p.velocity),
+        stats: Default::default(),
+        wall_s: 0.0,
+        settings: ClassifierSettings::default(),
+        version: "test".into(),
+        error: None,
+    }
+}
+
+fn opts(dir: &Path, threads: usize) -> RunOptions {
+    RunOptions {
+        out_dir: dir.to_path_buf(),
+        threads,
+        force_new: false,
+    }
+}
+
+fn quiet(_: &Progress<'_>) {}
+
+/// The points file with every `wall_s` zeroed.
+fn without_timing(dir: &Path) -> String {
+    let mut out = String::new();
+    for line in fs::read_to_string(dir.join(POINTS_FILE)).unwrap().lines() {
+        let r: PointResult = serde_json::from_str(line).unwrap();
+        out.push_str(&serde_json::to_string(&r.without_timing()).unwrap());
+        out.push('\n');
+    }
+    out
+}
+
+fn keys(points: &[PointResult]) -> Vec<(u64, u64, u64)> {
+    points
+        .iter()
+        .map(|r| (r.velocity.to_bits(), r.inertia.to_bits(), r.mass.to_bits()))
+        .collect()
+}
+
+fn expected_keys(d: &SweepDefinition) -> Vec<(u64, u64, u64)> {
+    d.points()
+        .iter()
+        .map(|p| (p.velocity.to_bits(), p.inertia.to_bits(), p.mass.to_bits()))
+        .collect()
+}
+
+#[test]
+fn fresh_run_writes_everything() {
+    let dir = tmp("fresh");
+    let d = def(DEF);
+    let calls = Mutex::new(Vec::new());
+    let summary = run_with(&d, &opts(&dir, 2), fake, |p: &Progress<'_>| {
+        calls
+            .lock()
+            .unwrap()
+            .push((p.done, p.total, p.counts.total(), p.last.is_some()));
+    })
+    .unwrap();
+    let calls = calls.into_inner().unwrap();
+    assert_eq!(calls.len(), 28);
+    assert_eq!(calls[0], (0, 27, 0, false));
+    for (j, c) in calls.iter().enumerate().skip(1) {
+        assert_eq!(*c, (j, 27, j, true));
+    }
+    assert_eq!(
+        (
+            summary.points,
+            summary.computed,
+            summary.resumed,
+            summary.threads
+        ),
+        (27, 27, 0, 2)
+    );
+    assert_eq!(summary.counts.total(), 27);
+    assert_eq!(summary.per_velocity.len(), 3);
+    assert!(summary.per_velocity.iter().all(|r| r.points == 9));
+    let pts = read_points(&dir.join(POINTS_FILE)).unwrap();
+    assert_eq!(
+        keys(&pts),
+        expected_keys(&d),
+        "sorted by (V, I, m), each point once"
+    );
+    for r in &pts {
+        let mut want = fake(&Params::new(r.inertia, r.mass, r.velocity).unwrap());
+        want.wall_s = r.wall_s;
+        assert_eq!(*r, want);
+    }
+    assert_eq!(read_sweep_file(&dir).unwrap().fingerprint, d.fingerprint());
+    let s: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.join(SUMMARY_FILE)).unwrap()).unwrap();
+    assert_eq!(s["points"], 27);
+    assert_eq!(
+        s["counts"].as_object().unwrap().len(),
+        8,
+        "every class, zeros included"
+    );
+    assert_eq!(s["per_velocity"].as_array().unwrap().len(), 3);
+    assert!(s["wall_share"].is_object() && s["wall_s_run"].is_number());
+    let table = summary.table();
+    assert!(
+        table.lines().count() == 5 && table.contains("total"),
+        "{table}"
+    );
+}
+
+#[test]
+fn thread_count_and_completion_order_do_not_matter() {
+    let d = def(DEF);
+    // Later points finish first: the completion order differs from the point order.
+    let slow = |p: &Params| {
+        let k = d.points().iter().position(|q| q == p).unwrap();
+        std::thread::sleep(Duration::from_millis((27 - k as u64) % 5));
+        fake(p)
+    };
+    let mut files = Vec::new();
+    for threads in [1, 2, 4] {
+        let dir = tmp(&format!("threads-{threads}"));
+        run_with(&d, &opts(&dir, threads), slow, quiet).unwrap();
+        files.push(without_timing(&dir));
+    }
+    assert_eq!(files[0], files[1]);
+    assert_eq!(files[0], files[2]);
+    assert_eq!(files[0].lines().count(), 27);
+}
+
+#[test]
+fn resume_skips_finished_points_and_drops_a_torn_line() {
+    let d = def(DEF);
+    let full = tmp("resume-full");
+    run_with(&d, &opts(&full, 2), fake, quiet).unwrap();
+    let reference = without_timing(&full);
+
+    // A run killed after 10 points, while writing the 11th: the first 10 lines in
+    // completion (here: reversed) order and half a line.
+    let dir = tmp("resume");
+    run_with(&d, &opts(&dir, 1), fake, quiet).unwrap();
+    let text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut partial: String = lines[..10].iter().rev().map(|l| format!("{l}\n")).collect();
+    partial.push_str(&lines[10][..lines[10].len() / 2]);
+    fs::write(dir.join(POINTS_FILE), partial).unwrap();
+
+    let calls = AtomicUsize::new(0);
+    let first = Mutex::new(None);
+    let s = run_with(
+        &d,
+        &opts(&dir, 2),
+        |p: &Params| {
+            calls.fetch_add(1, Ordering::SeqCst);
+            fake(p)
+        },
+        |p: &Progress<'_>| {
+            if p.last.is_none() {
+                *first.lock().unwrap() =
+                    Some((p.done, p.resumed, p.torn_line_dropped, p.counts.total()));
+            }
+        },
+    )
+    .unwrap();
+    assert_eq!(calls.load(Ordering::SeqCst), 17);
+    assert_eq!(first.into_inner().unwrap(), Some((10, 10, true, 10)));
+    assert_eq!((s.points, s.computed, s.resumed), (27, 17, 10));
+    assert_eq!(
+        without_timing(&dir),
+        reference,
+        "every point exactly once, same results"
+    );
+
+    // Resuming a finished sweep computes nothing and keeps the file.
+    let calls = AtomicUsize::new(0);
+    let s = run_with(
+        &d,
+        &opts(&dir, 2),
+        |p: &Params| {
+            calls.fetch_add(1, Ordering::SeqCst);
+            fake(p)
+        },
+        quiet,
+    )
+    .unwrap();
+    assert_eq!((calls.load(Ordering::SeqCst), s.resumed), (0, 27));
+    assert_eq!(without_timing(&dir), reference);
+}
+
+#[test]
+fn a_last_line_without_newline_is_kept() {
+    let d = def(DEF);
+    let dir = tmp("no-newline");
+    run_with(&d, &opts(&dir, 1), fake, quiet).unwrap();
+    let reference = without_timing(&dir);
+    let text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    fs::write(dir.join(POINTS_FILE), lines[..5].join("\n")).unwrap();
+    let s = run_with(&d, &opts(&dir, 2), fake, quiet).unwrap();
+    assert_eq!((s.resumed, s.computed), (5, 22));
+    assert_eq!(without_timing(&dir), reference);
+}
+
+#[test]
+fn a_changed_definition_is_refused_or_moved_aside() {
+    let dir = tmp("changed");
+    let a = def(DEF);
+    run_with(&a, &opts(&dir, 2), fake, quiet).unwrap();
+    let before = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
+    let b = def(&DEF.replace("[1e-3, 1e-2, 0.1]", "[1e-3, 1e-2]"));
+    let err = run_with(&b, &opts(&dir, 2), fake, quiet).unwrap_err();
+    assert!(matches!(err, SweepError::Changed { .. }), "{err:?}");
+    assert!(err.is_usage());
+    let msg = err.to_string();
+    assert!(
+        msg.contains("--force-new") && msg.contains("--out") && msg.contains(&a.fingerprint()),
+        "{msg}"
+    );
+    assert_eq!(
+        fs::read_to_string(dir.join(POINTS_FILE)).unwrap(),
+        before,
+        "untouched"
+    );
+    // Other classifier settings are another sweep too.
+    let c = def(&DEF.replace(
+        "\"name\": \"t\",",
+        "\"name\": \"t\", \"classifier\": {\"atol\": 1e-12},",
+    ));
+    assert!(matches!(
+        run_with(&c, &opts(&dir, 2), fake, quiet),
+        Err(SweepError::Changed { .. })
+    ));
+
+    let mut o = opts(&dir, 2);
+    o.force_new = true;
+    let s = run_with(&b, &o, fake, quiet).unwrap();
+    let aside = PathBuf::from(format!("{}.old-1", dir.display()));
+    assert_eq!(s.moved_aside.as_deref(), Some(aside.as_path()));
+    assert_eq!(fs::read_to_string(aside.join(POINTS_FILE)).unwrap(), before);
+    assert_eq!((s.points, s.resumed), (18, 0));
+    assert_eq!(read_sweep_file(&dir).unwrap().fingerprint, b.fingerprint());
+}
+
+#[test]
+fn points_without_a_sweep_file_are_refused() {
+    let dir = tmp("unidentified");
+    fs::create_dir_all(&dir).unwrap();
+    fs::write(dir.join(POINTS_FILE), "{}\n").unwrap();
+    let err = run_with(&def(DEF), &opts(&dir, 1), fake, quiet).unwrap_err();
+    assert!(
+        matches!(err, SweepError::Unidentified { .. }) && err.is_usage(),
+        "{err:?}"
+    );
+    // An empty directory is fine.
+    let dir = tmp("empty-dir");
+    fs::create_dir_all(&dir).unwrap();
+    run_with(&def(DEF), &opts(&dir, 1), fake, quiet).unwrap();
+}
+
+#[test]
+fn a_corrupt_middle_line_is_an_error() {
+    let d = def(DEF);
+    let dir = tmp("corrupt");
+    run_with(&d, &opts(&dir, 1), fake, quiet).unwrap();
+    let text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    lines[3] = "{\"inertia\": garbage".into();
+    fs::write(dir.join(POINTS_FILE), lines.join("\n") + "\n").unwrap();
+    let err = run_with(&d, &opts(&dir, 1), fake, quiet).unwrap_err();
+    assert!(
+        matches!(err, SweepError::Corrupt { line: 4, .. }),
+        "{err:?}"
+    );
+    assert!(!err.is_usage());
+}
+
+#[test]
+fn failures_and_panics_are_recorded_and_the_sweep_goes_on() {
+    let d = def(DEF);
+    let dir = tmp("failures");
+    let pts = d.points();
+    let (fail_at, panic_at, nan_at) = (pts[3], pts[7], pts[11]);
+    let classify = |p: &Params| {
+        if *p == panic_at {
+            panic!("injected panic at V = {}", p.velocity);
+        }
+        let mut r = fake(p);
+        if *p == fail_at {
+            r.class = Class::Failed;
+            r.error = Some("integration failed: step size too small".into());
+        }
+        if *p == nan_at {
+            r.exponents[1] = f64::NAN;
+            r.period = Some(f64::INFINITY);
+        }
+        r
+    };
+    // (The default hook prints the injected panic's message; that is expected.)
+    let s = run_with(&d, &opts(&dir, 2), classify, quiet).unwrap();
+    assert_eq!(s.points, 27);
+    assert_eq!(s.counts.get(Class::Failed), 3);
+    let got = read_points(&dir.join(POINTS_FILE)).unwrap();
+    assert_eq!(keys(&got), expected_keys(&d));
+    let find = |p: Params| {
+        got.iter()
+            .find(|r| r.inertia == p.inertia && r.mass == p.mass && r.velocity == p.velocity)
+            .unwrap()
+    };
+    let f = find(fail_at);
+    assert_eq!(
+        (f.class, f.error.as_deref()),
+        (
+            Class::Failed,
+            Some("integration failed: step size too small")
+        )
+    );
+    let f = find(panic_at);
+    assert_eq!(f.class, Class::Failed);
+    assert!(
+        f.error
+            .as_deref()
+            .unwrap()
+            .contains("panicked: injected panic"),
+        "{:?}",
+        f.error
+    );
+    let f = find(nan_at);
+    assert_eq!(f.class, Class::Failed);
+    let e = f.error.as_deref().unwrap();
+    assert!(
+        e.contains("non-finite") && e.contains("exponents") && e.contains("period"),
+        "{e}"
+    );
+    // The file reads back (no `null` where a number belongs).
+    assert!(f.exponents.is_empty() && f.period.is_none());
+}
+
+#[test]
+fn diagram_redraws_from_points() {
+    let d = def(DEF);
+    let dir = tmp("diagram");
+    run_with(&d, &opts(&dir, 2), fake, quiet).unwrap();
+    // A torn last line is skipped by the reader of the diagram, not an error.
+    let mut text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
+    text.push_str("{\"inertia\":1e-");
+    fs::write(dir.join(POINTS_FILE), &text).unwrap();
+    let files = diagram::draw_dir(&dir).unwrap();
+    assert_eq!((files.points, files.panels), (27, 3));
+    let svg = fs::read_to_string(&files.svg).unwrap();
+    for s in [
+        "V = 1 m/s",
+        "V = 6 m/s",
+        "m (kg)",
+        "I (kg m²)",
+        "chaotic",
+        "long periodic",
+        "fixed point",
+        "failed",
+        "undecided",
+    ] {
+        assert!(svg.contains(s), "the SVG has {s:?}");
+    }
+    let png = fs::read(&files.png).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(png.len() > 10_000, "{} bytes", png.len());
+    // An empty directory has nothing to draw.
+    let empty = tmp("diagram-empty");
+    fs::create_dir_all(&empty).unwrap();
+    assert!(diagram::draw_dir(&empty).unwrap_err().is_usage());
+}
+
+#[test]
+fn force_new_never_moves_a_directory_that_is_not_a_results_directory() {
+    let dir = tmp("not-results");
+    fs::create_dir_all(&dir).unwrap();
+    fs::write(dir.join("notes.txt"), "mine").unwrap();
+    let mut o = opts(&dir, 1);
+    o.force_new = true;
+    let s = run_with(&def(DEF), &o, fake, quiet).unwrap();
+    assert!(s.moved_aside.is_none());
+    assert_eq!(fs::read_to_string(dir.join("notes.txt")).unwrap(), "mine");
+    assert!(!Path::new(&format!("{}.old-1", dir.display())).exists());
+}

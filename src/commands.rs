@@ -1,0 +1,345 @@
+//! One function per subcommand: validated settings in, library calls, output out.
+
+use std::fs::File;
+use std::io::{BufWriter, IsTerminal, Write};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use peel_lyapunov::{floquet, spectrum, Settings};
+use peel_model::{Params, TapeModel};
+use peel_solver::events::Direction;
+use peel_solver::{Config, Rodas, StepOutcome};
+use serde_json::json;
+
+use crate::cli::{Cli, Command, FloquetArgs, LyapunovArgs, SimulateArgs, StabilityArgs, TolArgs};
+use crate::output::TrajectoryWriter;
+use crate::UsageError;
+
+pub fn run(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Simulate(a) => simulate(a),
+        Command::Stability(a) => stability(a),
+        Command::Lyapunov(a) => lyapunov(a),
+        Command::Floquet(a) => floquet_cmd(a),
+        Command::Classify(a) => crate::sweep_cmd::classify_cmd(a),
+        Command::Sweep(a) => crate::sweep_cmd::sweep(a),
+        Command::Check(a) => crate::sweep_cmd::check(a),
+        Command::Diagram(a) => crate::sweep_cmd::diagram(a),
+    }
+}
+
+fn usage(msg: impl Into<String>) -> anyhow::Error {
+    UsageError(msg.into()).into()
+}
+
+fn positive(name: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(usage(format!("--{name} must be finite and > 0, got {v}")))
+    }
+}
+
+fn non_negative(name: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(usage(format!("--{name} must be finite and >= 0, got {v}")))
+    }
+}
+
+fn solver_config(tol: &TolArgs) -> Result<Config> {
+    positive("rtol", tol.rtol)?;
+    non_negative("atol", tol.atol)?;
+    Ok(Config::default().with_rtol(tol.rtol).with_atol(tol.atol))
+}
+
+/// The fixed point with `v` raised by `perturb` (relative): the usual start on the attractor.
+pub fn perturbed_start(model: &TapeModel, perturb: f64) -> [f64; 4] {
+    let mut y = model.fixed_point();
+    y[3] *= 1.0 + perturb;
+    y
+}
+
+fn model_of(params: Params) -> Result<TapeModel> {
+    Ok(TapeModel::new(params)?)
+}
+
+fn simulate(a: SimulateArgs) -> Result<ExitCode> {
+    let model = model_of(a.point.params()?)?;
+    positive("t-end", a.t_end)?;
+    positive("dt", a.dt)?;
+    non_negative("transient", a.transient)?;
+    if a.transient >= a.t_end {
+        return Err(usage(format!(
+            "--transient ({}) must be below --t-end ({})",
+            a.transient, a.t_end
+        )));
+    }
+    if !a.perturb.is_finite() || a.perturb <= -1.0 {
+        return Err(usage(format!(
+            "--perturb must be finite and > -1, got {}",
+            a.perturb
+        )));
+    }
+    let cfg = solver_config(&a.tol)?;
+    let sink: Option<Box<dyn Write>> = match (&a.out, a.json) {
+        (Some(p), _) => Some(Box::new(BufWriter::new(
+            File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
+        ))),
+        (None, false) => Some(Box::new(BufWriter::new(std::io::stdout().lock()))),
+        (None, true) => None,
+    };
+    let mut writer = sink
+        .map(|s| TrajectoryWriter::new(s, a.format))
+        .transpose()?;
+    let start = Instant::now();
+    let mut s = Rodas::new(&model, cfg, 0.0, perturbed_start(&model, a.perturb))?;
+    s.set_stop_time(a.t_end)?;
+    // Sample times are i·dt from the end of the transient, computed by multiplication so
+    // that no rounding error accumulates over millions of samples.
+    let mut i: u64 = 0;
+    let sample = |i: u64| a.transient + i as f64 * a.dt;
+    let mut row = [0.0; 6];
+    let mut y = [0.0; 4];
+    let result: Result<()> = (|| loop {
+        let out = s.step()?;
+        if let Some(w) = writer.as_mut() {
+            while sample(i) <= s.t() {
+                let t = sample(i);
+                s.dense_output_into(t, &mut y);
+                row[0] = t;
+                row[1..5].copy_from_slice(&y);
+                row[5] = model.pull_force(y[2]);
+                w.row(&row)?;
+                i += 1;
+            }
+        }
+        if out == StepOutcome::ReachedStop {
+            return Ok(());
+        }
+    })();
+    let rows = match writer {
+        Some(w) => w.finish()?,
+        None => 0,
+    };
+    let wall = start.elapsed().as_secs_f64();
+    let stats = *s.stats();
+    if let Err(e) = result {
+        return Err(e.context(format!("integration stopped at t = {}", s.t())));
+    }
+    let summary = json!({
+        "inertia": model.params().inertia, "mass": model.params().mass, "velocity": model.params().velocity,
+        "t_end": s.t(), "rows": rows, "final_state": s.y(), "stats": stats, "wall_s": wall,
+        "steps_per_simulated_s": stats.n_accepted as f64 / a.t_end,
+        "ns_per_step": wall * 1e9 / stats.n_steps.max(1) as f64,
+    });
+    if a.json && a.out.is_none() {
+        println!("{summary}");
+    } else {
+        eprintln!(
+            "peel simulate: {} rows, {} steps ({} accepted, {} rejected), {} rhs, {} jac, {} LU, {:.3} s wall",
+            rows, stats.n_steps, stats.n_accepted, stats.n_rejected, stats.n_rhs, stats.n_jac, stats.n_lu, wall
+        );
+        if a.json {
+            println!("{summary}");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn stability(a: StabilityArgs) -> Result<ExitCode> {
+    let model = model_of(a.point.params()?)?;
+    let st = model.stability()?;
+    if a.json {
+        let fp = st.fixed_point;
+        println!(
+            "{}",
+            json!({
+                "fixed_point": {"alpha": fp[0], "omega": fp[1], "u": fp[2], "v": fp[3]},
+                "eigenvalues": st.eigenvalues,
+                "stable": st.stable,
+            })
+        );
+    } else {
+        let fp = st.fixed_point;
+        println!(
+            "fixed point: alpha = {:.6}, omega = {:.6} 1/s, u = {:.6e} m, v = {:.6} m/s",
+            fp[0], fp[1], fp[2], fp[3]
+        );
+        println!("eigenvalues of the Jacobian:");
+        for e in &st.eigenvalues {
+            println!("  {:+.6e} {:+.6e} i", e.re, e.im);
+        }
+        println!(
+            "{}",
+            if st.stable {
+                "stable: steady peeling is the attractor"
+            } else {
+                "unstable (Hopf): stick-slip expected"
+            }
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn progress_bar(quiet: bool, len: u64) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(len);
+    pb.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} s simulated, ETA {eta} {msg}",
+        )
+        .expect("valid template"),
+    );
+    pb
+}
+
+fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
+    let model = model_of(a.point.params()?)?;
+    positive("t-end", a.t_end)?;
+    positive("tangent-tol", a.tangent_tol)?;
+    non_negative("history-dt", a.history_dt)?;
+    let cfg = solver_config(&a.tol)?
+        .with_tangent_tol(a.tangent_tol, a.tangent_tol)
+        .with_tangent_error_control(!a.no_tangent_control);
+    let settings = Settings {
+        k: a.k,
+        transient: a.transient,
+        tangent_transient: a.tangent_transient,
+        t_measure: a.t_end,
+        tau: a.tau,
+        n_blocks: a.blocks,
+        history_dt: if a.history.is_some() {
+            a.history_dt
+        } else {
+            0.0
+        },
+    };
+    let total = a.transient + a.tangent_transient + a.t_end;
+    let pb = progress_bar(a.quiet, total.ceil() as u64);
+    let start = Instant::now();
+    let mut obs = |p: peel_lyapunov::Progress<'_>| {
+        pb.set_position(p.t as u64);
+        if let Some(l) = p.running.first() {
+            pb.set_message(format!("λ1 ≈ {l:.4}"));
+        }
+    };
+    let sp = spectrum(
+        &model,
+        &cfg,
+        0.0,
+        perturbed_start(&model, a.perturb),
+        &settings,
+        Some(&mut obs),
+    )
+    .map_err(|e| match e {
+        peel_lyapunov::LyapunovError::InvalidSettings { .. } => usage(e.to_string()),
+        e => anyhow::Error::from(e),
+    })?;
+    pb.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    if let Some(p) = &a.history {
+        let mut w = BufWriter::new(
+            File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
+        );
+        write!(w, "t")?;
+        for j in 0..a.k {
+            write!(w, ",lambda{}", j + 1)?;
+        }
+        writeln!(w)?;
+        for h in &sp.history {
+            write!(w, "{:e}", h.t)?;
+            for l in &h.exponents {
+                write!(w, ",{l:e}")?;
+            }
+            writeln!(w)?;
+        }
+        w.flush()?;
+    }
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "exponents": sp.exponents, "stderr": sp.stderr, "trace_mean": sp.trace_mean,
+                "liouville_mismatch": sp.liouville_mismatch, "kaplan_yorke": sp.kaplan_yorke,
+                "t_measured": sp.t_measured, "stats": sp.stats, "wall_s": wall,
+            })
+        );
+    } else {
+        println!(
+            "Lyapunov exponents (1/s), measured over {:.1} s:",
+            sp.t_measured
+        );
+        for (j, (l, e)) in sp.exponents.iter().zip(&sp.stderr).enumerate() {
+            println!("  lambda{} = {:+.5e} ± {:.1e}", j + 1, l, e);
+        }
+        let sum: f64 = sp.exponents.iter().sum();
+        match sp.liouville_mismatch {
+            Some(m) => println!(
+                "Liouville: sum = {sum:.6e}, <trace J> = {:.6e}, mismatch {m:.1e}",
+                sp.trace_mean
+            ),
+            None => println!(
+                "<trace J> = {:.6e} (sum of the k = {} computed exponents: {sum:.6e})",
+                sp.trace_mean, a.k
+            ),
+        }
+        println!("Kaplan-Yorke dimension: {:.4}", sp.kaplan_yorke);
+        println!(
+            "cost: {} steps ({} rejected), {:.2} s wall, {:.0} ns/step",
+            sp.stats.n_steps,
+            sp.stats.n_rejected,
+            wall,
+            wall * 1e9 / sp.stats.n_steps.max(1) as f64
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
+    let model = model_of(a.point.params()?)?;
+    positive("t-max", a.t_max)?;
+    non_negative("transient", a.transient)?;
+    positive("tangent-tol", a.tangent_tol)?;
+    let cfg = solver_config(&a.tol)?.with_tangent_tol(a.tangent_tol, a.tangent_tol);
+    let start = Instant::now();
+    let mut s = Rodas::new(&model, cfg.clone(), 0.0, perturbed_start(&model, a.perturb))?;
+    let y = s.integrate_to(a.transient)?;
+    let v_pull = model.params().velocity;
+    let fl = floquet(
+        &model,
+        &cfg,
+        s.t(),
+        y,
+        move |x: &[f64; 4]| x[3] - v_pull,
+        Direction::Rising,
+        a.crossings,
+        a.t_max,
+    )?;
+    let wall = start.elapsed().as_secs_f64();
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "period": fl.period,
+                "multipliers": fl.multipliers.iter().map(|(re, im)| json!({"re": re, "im": im})).collect::<Vec<_>>(),
+                "exponents": fl.exponents, "closure": fl.closure, "stats": fl.stats, "wall_s": wall,
+            })
+        );
+    } else {
+        println!(
+            "period T = {:.9} s (orbit closes to {:.1e})",
+            fl.period, fl.closure
+        );
+        for ((re, im), l) in fl.multipliers.iter().zip(&fl.exponents) {
+            println!("  mu = {re:+.6e} {im:+.6e} i   log|mu|/T = {l:+.6e} 1/s");
+        }
+        println!("{:.2} s wall", wall);
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,424 @@
+//! `peel classify`, `peel sweep`, `peel check` and `peel diagram`: the front end of
+//! peel-sweep.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
+use peel_model::Params;
+use peel_sweep::runner::{self, RunOptions};
+use peel_sweep::{
+    diagram, Class, ClassifierSettings, PointResult, Progress, SweepDefinition, SweepError,
+    SweepSummary,
+};
+use rayon::prelude::*;
+use serde::Deserialize;
+
+use crate::cli::{CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
+use crate::UsageError;
+
+/// The default sweep of `peel sweep` without a FILE.
+const QUICK_SWEEP: &str = include_str!("../sweeps/quick.json");
+const QUICK_SWEEP_NAME: &str = "sweeps/quick.json (built in)";
+
+fn usage(msg: impl Into<String>) -> anyhow::Error {
+    UsageError(msg.into()).into()
+}
+
+/// Errors in the user's definition or output directory exit with 2, the rest with 1.
+fn sweep_err(e: SweepError) -> anyhow::Error {
+    if e.is_usage() {
+        usage(e.to_string())
+    } else {
+        e.into()
+    }
+}
+
+fn threads_of(t: Option<usize>) -> Result<usize> {
+    match t {
+        None => Ok(0),
+        Some(0) => Err(usage("--threads must be at least 1")),
+        Some(n) => Ok(n),
+    }
+}
+
+fn settings_of(path: Option<&Path>) -> Result<ClassifierSettings> {
+    let Some(path) = path else {
+        return Ok(ClassifierSettings::default());
+    };
+    let text =
+        std::fs::read_to_string(path).map_err(|e| usage(format!("{}: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| usage(format!("{}: {e}", path.display())))
+}
+
+/// The test-only classifier behind the hidden `--fake-classify-ms N`: sleeps N ms, then
+/// returns a synthetic result that depends only on the point (fixed point outside the
+/// unstable window of V, else one of the four oscillating classes by position in the I–m
+/// plane), so that the sweep machinery can be tested without the cost of the real one.
+pub fn fake_classify(p: &Params, settings: &ClassifierSettings, ms: u64) -> PointResult {
+    std::thread::sleep(Duration::from_millis(ms));
+    static WINDOW: std::sync::OnceLock<(f64, f64)> = std::sync::OnceLock::new();
+    let (lo, hi) = *WINDOW.get_or_init(peel_model::unstable_window);
+    let class = if p.velocity <= lo || p.velocity >= hi {
+        Class::FixedPoint
+    } else {
+        let k = (-(p.inertia.log10() + p.mass.log10()) + p.velocity).round() as i64;
+        [
+            Class::Periodic,
+            Class::LongPeriodic,
+            Class::MarginallyChaotic,
+            Class::Chaotic,
+        ][k.rem_euclid(4) as usize]
+    };
+    PointResult {
+        inertia: p.inertia,
+        mass: p.mass,
+        velocity: p.velocity,
+        class,
+        exponents: vec![0.0, -p.velocity, -1.0 / p.mass],
+        stderr: vec![0.0; 3],
+        period: (class == Class::Periodic).then_some(1.0 / p.velocity),
+        section_points: Some(1),
+        t_transient: 1.0,
+        t_measured: 2.0,
+        liouville_mismatch: None,
+        stats: Default::default(),
+        wall_s: 0.0,
+        settings: settings.clone(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        error: Some(format!("fake classifier (--fake-classify-ms {ms})")),
+    }
+}
+
+fn classify_fn<'a>(
+    settings: &'a ClassifierSettings,
+    fake: Option<u64>,
+) -> impl Fn(&Params) -> PointResult + Sync + 'a {
+    move |p: &Params| match fake {
+        Some(ms) => fake_classify(p, settings, ms),
+        None => peel_sweep::classify(p, settings),
+    }
+}
+
+/// The evidence of a result in a few lines of text.
+fn evidence(r: &PointResult) -> Vec<String> {
+    let mut out = Vec::new();
+    if !r.exponents.is_empty() {
+        let e: Vec<String> = r
+            .exponents
+            .iter()
+            .enumerate()
+            .map(|(j, l)| match r.stderr.get(j) {
+                Some(s) if *s > 0.0 => format!("{l:+.4e} ± {s:.1e}"),
+                _ => format!("{l:+.4e}"),
+            })
+            .collect();
+        out.push(format!("exponents (1/s): {}", e.join(", ")));
+    }
+    let mut line = Vec::new();
+    if let Some(p) = r.period {
+        line.push(format!("period {p:.6} s"));
+    }
+    if let Some(n) = r.section_points {
+        line.push(format!("section points {n}"));
+    }
+    line.push(format!("transient {:.1} s", r.t_transient));
+    line.push(format!("measured {:.1} s", r.t_measured));
+    if let Some(m) = r.liouville_mismatch {
+        line.push(format!("Liouville mismatch {m:.1e}"));
+    }
+    out.push(line.join(", "));
+    out.push(format!(
+        "cost: {} steps ({} rejected), {:.2} s wall",
+        r.stats.n_steps, r.stats.n_rejected, r.wall_s
+    ));
+    if let Some(e) = &r.error {
+        out.push(format!("error: {e}"));
+    }
+    out
+}
+
+fn point_label(i: f64, m: f64, v: f64) -> String {
+    format!("I = {i:e} kg m², m = {m:e} kg, V = {v} m/s")
+}
+
+pub fn classify_cmd(a: ClassifyArgs) -> Result<ExitCode> {
+    let params = a.point.params()?;
+    let settings = settings_of(a.settings.as_deref())?;
+    let start = Instant::now();
+    let mut r = peel_sweep::classify(&params, &settings);
+    if r.wall_s == 0.0 {
+        r.wall_s = start.elapsed().as_secs_f64();
+    }
+    if a.json {
+        println!("{}", serde_json::to_string(&r)?);
+    } else {
+        println!(
+            "{}: {}",
+            point_label(r.inertia, r.mass, r.velocity),
+            r.class
+        );
+        for l in evidence(&r) {
+            println!("  {l}");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn fmt_duration(s: f64) -> String {
+    let s = s.max(0.0).round() as u64;
+    match s {
+        0..=59 => format!("{s}s"),
+        60..=3599 => format!("{}m{:02}s", s / 60, s % 60),
+        _ => format!("{}h{:02}m", s / 3600, (s % 3600) / 60),
+    }
+}
+
+pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
+    let def = match &a.file {
+        Some(f) => SweepDefinition::from_file(f),
+        None => SweepDefinition::from_json_str(QUICK_SWEEP, QUICK_SWEEP_NAME),
+    }
+    .map_err(sweep_err)?;
+    let threads = threads_of(a.threads)?;
+    let out_dir = a.out.clone().unwrap_or_else(|| def.default_output());
+    let opts = RunOptions {
+        out_dir: out_dir.clone(),
+        threads,
+        force_new: a.force_new,
+    };
+    let total = def.len();
+    let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
+        let pb = ProgressBar::new(total as u64);
+        pb.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} points, ETA {eta} {wide_msg}",
+            )
+            .expect("valid template"),
+        );
+        pb.enable_steady_tick(Duration::from_millis(200));
+        pb
+    });
+    let log = |msg: String| match &bar {
+        Some(pb) => pb.println(msg),
+        None => eprintln!("{msg}"),
+    };
+    log(format!(
+        "peel sweep: {} ({} points, fingerprint {}) -> {}",
+        def.name,
+        total,
+        def.fingerprint(),
+        out_dir.display()
+    ));
+    let started = Mutex::new(Instant::now());
+    let progress = |p: &Progress<'_>| {
+        let Some(r) = p.last else {
+            if let Some(old) = p.moved_aside {
+                log(format!(
+                    "peel sweep: moved the old {} aside to {}",
+                    out_dir.display(),
+                    old.display()
+                ));
+            }
+            if p.torn_line_dropped {
+                log("peel sweep: dropped a torn last line of points.jsonl (its point is recomputed)".into());
+            }
+            if p.resumed > 0 {
+                log(format!(
+                    "peel sweep: resuming, {} of {} points already done",
+                    p.resumed, p.total
+                ));
+            }
+            *started.lock().unwrap_or_else(|e| e.into_inner()) = Instant::now();
+            if let Some(pb) = &bar {
+                pb.set_position(p.done as u64);
+                pb.reset_eta();
+                pb.set_message(p.counts.brief());
+            }
+            return;
+        };
+        match &bar {
+            Some(pb) => {
+                pb.set_position(p.done as u64);
+                pb.set_message(p.counts.brief());
+            }
+            None => {
+                let elapsed = started
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .elapsed()
+                    .as_secs_f64();
+                let computed = p.done - p.resumed;
+                let eta = elapsed / computed.max(1) as f64 * (p.total - p.done) as f64;
+                eprintln!(
+                    "peel sweep: [{}/{}] {}: {} ({:.1} s); ETA {}; {}",
+                    p.done,
+                    p.total,
+                    point_label(r.inertia, r.mass, r.velocity),
+                    r.class,
+                    r.wall_s,
+                    fmt_duration(eta),
+                    p.counts.brief()
+                );
+            }
+        }
+    };
+    let result = runner::run_with(
+        &def,
+        &opts,
+        classify_fn(&def.classifier, a.fake_classify_ms),
+        progress,
+    );
+    if let Some(pb) = &bar {
+        pb.finish_and_clear();
+    }
+    let summary = result.map_err(sweep_err)?;
+    let files = diagram::draw_dir(&out_dir).map_err(sweep_err)?;
+    eprintln!(
+        "peel sweep: {} points ({} computed, {} resumed) on {} threads in {}; wrote {}, {}, {}, {}",
+        summary.points,
+        summary.computed,
+        summary.resumed,
+        summary.threads,
+        fmt_duration(summary.wall_s_run),
+        out_dir.join(runner::POINTS_FILE).display(),
+        out_dir.join(runner::SUMMARY_FILE).display(),
+        files.svg.display(),
+        files.png.display()
+    );
+    print!("{}", summary.table());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// One entry of a known-points file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Known {
+    inertia: f64,
+    mass: f64,
+    velocity: f64,
+    expected: Class,
+    source: String,
+}
+
+pub fn check(a: CheckArgs) -> Result<ExitCode> {
+    let path = &a.file;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| usage(format!("{}: {e}", path.display())))?;
+    let known: Vec<Known> =
+        serde_json::from_str(&text).map_err(|e| usage(format!("{}: {e}", path.display())))?;
+    if known.is_empty() {
+        return Err(usage(format!("{}: no points", path.display())));
+    }
+    let mut params = Vec::with_capacity(known.len());
+    for (j, k) in known.iter().enumerate() {
+        let p = Params::new(k.inertia, k.mass, k.velocity)
+            .map_err(|e| usage(format!("{}: entry {j}: {e}", path.display())))?;
+        params.push(p);
+    }
+    let settings = settings_of(a.settings.as_deref())?;
+    let threads = threads_of(a.threads)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .stack_size(16 << 20)
+        .build()?;
+    let f = classify_fn(&settings, a.fake_classify_ms);
+    let done = Mutex::new(0usize);
+    let n = params.len();
+    eprintln!(
+        "peel check: classifying {n} known points from {}",
+        path.display()
+    );
+    let results: Vec<PointResult> = pool.install(|| {
+        params
+            .par_iter()
+            .with_max_len(1)
+            .map(|p| {
+                let start = Instant::now();
+                let mut r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(p)))
+                    .unwrap_or_else(|_| {
+                        runner::failed_record(p, &settings, "classifier panicked".into())
+                    });
+                r.wall_s = start.elapsed().as_secs_f64();
+                let mut d = done.lock().unwrap_or_else(|e| e.into_inner());
+                *d += 1;
+                eprintln!(
+                    "peel check: [{}/{n}] {}: {} ({:.1} s)",
+                    *d,
+                    point_label(p.inertia, p.mass, p.velocity),
+                    r.class,
+                    r.wall_s
+                );
+                r
+            })
+            .collect()
+    });
+    let mut mismatches = 0;
+    for (k, r) in known.iter().zip(&results) {
+        let ok = r.class == k.expected;
+        if !ok {
+            mismatches += 1;
+        }
+        println!(
+            "{} {}: expected {}, found {}  [{}]",
+            if ok { "ok      " } else { "MISMATCH" },
+            point_label(k.inertia, k.mass, k.velocity),
+            k.expected,
+            r.class,
+            k.source
+        );
+        if !ok {
+            for l in evidence(r) {
+                println!("           {l}");
+            }
+        }
+    }
+    println!(
+        "peel check: {} of {} points as expected, {} mismatched",
+        known.len() - mismatches,
+        known.len(),
+        mismatches
+    );
+    Ok(if mismatches == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+pub fn diagram(a: DiagramArgs) -> Result<ExitCode> {
+    let dir: PathBuf = a.dir;
+    if !dir.is_dir() {
+        return Err(usage(format!("{}: not a directory", dir.display())));
+    }
+    let files = diagram::draw_dir(&dir).map_err(sweep_err)?;
+    let points = runner::read_points(&dir.join(runner::POINTS_FILE)).map_err(sweep_err)?;
+    let sf = runner::read_sweep_file(&dir).ok();
+    let name = sf
+        .as_ref()
+        .and_then(|s| {
+            s.definition
+                .get("name")
+                .and_then(|n| n.as_str())
+                .map(str::to_string)
+        })
+        .unwrap_or_default();
+    let summary = SweepSummary::from_points(
+        &name,
+        sf.as_ref().map(|s| s.fingerprint.as_str()).unwrap_or(""),
+        &points,
+    );
+    eprintln!(
+        "peel diagram: {} points in {} panels; wrote {} and {}",
+        files.points,
+        files.panels,
+        files.svg.display(),
+        files.png.display()
+    );
+    print!("{}", summary.table());
+    Ok(ExitCode::SUCCESS)
+}
