@@ -183,6 +183,10 @@ pub struct Tracker<'a, P: Problem<N>, const N: usize> {
     block_start: f64,
     block_log: [f64; N],
     blocks: Vec<[f64; N]>,
+    /// Σ log|R_jj|, measured time and ∫ trace J at the last block boundary.
+    log_at_block: [f64; N],
+    t_at_block: f64,
+    trace_at_block: f64,
 }
 
 impl<P: Problem<N>, const N: usize> std::fmt::Debug for Tracker<'_, P, N> {
@@ -225,10 +229,11 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
                 reason: format!("must be in 1..={N}, got {k}"),
             });
         }
-        if !(block_len.is_finite() && block_len > 0.0) {
+        // INFINITY: blocks only end on `close_block` (e.g. at Poincaré-section crossings).
+        if block_len.is_nan() || block_len <= 0.0 {
             return Err(LyapunovError::InvalidSettings {
                 field: "block_len",
-                reason: format!("must be > 0, got {block_len}"),
+                reason: format!("must be > 0 (or infinite), got {block_len}"),
             });
         }
         solver.set_tangents(&initial_tangents::<N>(k))?;
@@ -247,6 +252,9 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
             block_start: t,
             block_log: [0.0; N],
             blocks: Vec::new(),
+            log_at_block: [0.0; N],
+            t_at_block: 0.0,
+            trace_at_block: 0.0,
         })
     }
 
@@ -269,6 +277,9 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
         self.block_start = self.solver.t();
         self.block_log = [0.0; N];
         self.blocks.clear();
+        self.log_at_block = [0.0; N];
+        self.t_at_block = 0.0;
+        self.trace_at_block = 0.0;
     }
 
     pub fn is_measuring(&self) -> bool {
@@ -336,16 +347,67 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
             }
             self.trace_at_qr = self.trace_running;
             if t - self.block_start >= self.block_len {
-                let d = t - self.block_start;
-                let mut m = [0.0; N];
-                for j in 0..k {
-                    m[j] = self.block_log[j] / d;
-                }
-                self.blocks.push(m);
-                self.block_start = t;
-                self.block_log = [0.0; N];
+                self.push_block();
             }
         }
+    }
+
+    fn push_block(&mut self) {
+        let t = self.solver.t();
+        let d = t - self.block_start;
+        if d <= 0.0 {
+            return;
+        }
+        let mut m = [0.0; N];
+        for j in 0..self.k {
+            m[j] = self.block_log[j] / d;
+        }
+        self.blocks.push(m);
+        self.block_start = t;
+        self.block_log = [0.0; N];
+        self.log_at_block = self.log_sum;
+        self.t_at_block = t - self.t_measure_start;
+        self.trace_at_block = self.trace_running;
+    }
+
+    /// End the current block here (after a QR). With blocks ending at the same phase of a
+    /// Poincaré section, the bounded oscillation of the tangent norms along a regular orbit
+    /// no longer shows up as noise in the block means: the standard errors then measure the
+    /// dynamics, not where the blocks happened to end.
+    pub fn close_block(&mut self) {
+        if !self.measuring {
+            return;
+        }
+        self.qr_now();
+        self.push_block();
+    }
+
+    /// The spectrum over the completed blocks only (their ends chosen by `close_block`),
+    /// with standard errors from `n_batches` batches of blocks (see [`Tracker::stderr_batched`]).
+    pub fn estimate_at_blocks(&self, n_batches: usize) -> Spectrum {
+        let mut s = self.estimate();
+        if self.t_at_block <= 0.0 {
+            return s;
+        }
+        let mut pairs: Vec<(f64, f64)> = (0..self.k)
+            .map(|j| {
+                (
+                    self.log_at_block[j] / self.t_at_block,
+                    self.stderr_batched(j, n_batches),
+                )
+            })
+            .collect();
+        pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
+        s.exponents = pairs.iter().map(|p| p.0).collect();
+        s.stderr = pairs.iter().map(|p| p.1).collect();
+        s.trace_mean = self.trace_at_block / self.t_at_block;
+        s.t_measured = self.t_at_block;
+        s.kaplan_yorke = kaplan_yorke(&s.exponents);
+        s.liouville_mismatch = (self.k == N).then(|| {
+            let sum: f64 = s.exponents.iter().sum();
+            (sum - s.trace_mean).abs() / s.trace_mean.abs().max(f64::MIN_POSITIVE)
+        });
+        s
     }
 
     /// Running exponents (in QR order, which is descending once the tangents have aligned).
@@ -379,6 +441,30 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
             .sum::<f64>()
             / (nb - 1) as f64;
         (var / nb as f64).sqrt()
+    }
+
+    /// Standard error of exponent `j` from `n_batches` batches of consecutive blocks
+    /// (batch means; Flyvbjerg & Petersen 1989). Where the log growth of a tangent norm is a
+    /// bounded oscillation (the zero exponent of a regular orbit), neighbouring blocks are
+    /// anti-correlated and the block-level error is too large by about √(blocks per batch);
+    /// batches remove most of that, and for independent blocks they give the same answer
+    /// with fewer degrees of freedom. NaN with fewer than `2 · n_batches` blocks.
+    pub fn stderr_batched(&self, j: usize, n_batches: usize) -> f64 {
+        let nb = self.blocks.len();
+        if n_batches < 2 || nb < 2 * n_batches {
+            return f64::NAN;
+        }
+        let per = nb / n_batches;
+        let skip = nb - per * n_batches;
+        let means: Vec<f64> = (0..n_batches)
+            .map(|b| {
+                let r = skip + b * per..skip + (b + 1) * per;
+                self.blocks[r].iter().map(|m| m[j]).sum::<f64>() / per as f64
+            })
+            .collect();
+        let mean = means.iter().sum::<f64>() / n_batches as f64;
+        let var = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (n_batches - 1) as f64;
+        (var / n_batches as f64).sqrt()
     }
 
     /// Time average of trace J over the measured window.

@@ -14,8 +14,9 @@
 //!    crossings, exact and cheap, confirm a stable cycle: `periodic` for `p ≤ max_period`,
 //!    `long_periodic` above.
 //! 5. **Lyapunov exponents** (QR, `k` tangents inside the error control), in blocks of
-//!    `block_s`, with the section still watched. After `lyap_min_s`, with `σ_j` the standard
-//!    error of block means and `z` the confidence:
+//!    `block_s` that start and end at section crossings, with the section still watched.
+//!    After `lyap_min_s`, with `σ_j` the standard error from `n_batches` batch means of the
+//!    blocks and `z` the confidence:
 //!    - `chaotic`: `λ1 − zσ1 ≥ marginal_max`;
 //!    - `marginally_chaotic`: `λ1 − zσ1 > zero_tol` and `λ1 + zσ1 < marginal_max`;
 //!    - `quasi_periodic`: `|λ1| + zσ1 < zero_tol` and `|λ2| + zσ2 < zero_tol`;
@@ -71,6 +72,8 @@ pub struct ClassifierSettings {
     pub tangent_transient: f64,
     /// Block length for the standard errors (s).
     pub block_s: f64,
+    /// Batches of blocks for the standard errors (batch means).
+    pub n_batches: usize,
     /// Shortest and longest measured Lyapunov time (s).
     pub lyap_min_s: f64,
     pub lyap_max_s: f64,
@@ -102,6 +105,7 @@ impl Default for ClassifierSettings {
             k: 2,
             tangent_transient: 10.0,
             block_s: 20.0,
+            n_batches: 5,
             lyap_min_s: 200.0,
             lyap_max_s: 2000.0,
             z: 3.0,
@@ -349,21 +353,22 @@ fn run(
         ));
     }
 
-    // Lyapunov phase, with the section still watched.
+    // Lyapunov phase, with the section still watched. Measurement starts, and blocks end,
+    // at section crossings (the first after `block_s` has elapsed), so that block means of
+    // a regular orbit are taken over whole cycles.
     let t0 = solver.t();
     let fresh = Rodas::new(&model, cfg.clone(), t0, *solver.y()).map_err(|e| e.to_string())?;
-    let mut tr = Tracker::new(fresh, s.k, 0.0, s.block_s).map_err(|e| e.to_string())?;
+    let mut tr = Tracker::new(fresh, s.k, 0.0, f64::INFINITY).map_err(|e| e.to_string())?;
     let t_stop = t0 + s.tangent_transient + s.lyap_max_s;
     tr.set_stop_time(t_stop).map_err(|e| e.to_string())?;
     let mut ev = EventDetector::new(g, Direction::Rising);
     ev.prime(tr.solver());
-    let mut last_blocks = 0;
+    let mut block_t0 = f64::NAN;
     loop {
-        if !tr.is_measuring() && tr.solver().t() >= t0 + s.tangent_transient {
-            tr.start_measuring();
-        }
         let out = tr.step().map_err(|e| e.to_string())?;
         n_steps += 1;
+        let t_now = tr.solver().t();
+        let mut closed = false;
         if let Some(c) = ev.check(tr.solver()) {
             sec.push(c.t, &c.y);
             if let Some(p) = sec.period(s.max_long_period, s.section_tol) {
@@ -371,14 +376,29 @@ fn run(
                 r.t_transient = c.t;
                 return periodic(&model, &cfg, s, ctx, r, &sec, p, c.t, c.y, g);
             }
+            if !tr.is_measuring() {
+                if t_now >= t0 + s.tangent_transient {
+                    tr.start_measuring();
+                    block_t0 = t_now;
+                }
+            } else if t_now - block_t0 >= s.block_s {
+                tr.close_block();
+                block_t0 = t_now;
+                closed = true;
+            }
+        }
+        // Without crossings (should not happen here) blocks still end, on time alone.
+        if tr.is_measuring() && t_now - block_t0 >= 10.0 * s.block_s {
+            tr.close_block();
+            block_t0 = t_now;
+            closed = true;
         }
         let wall_hit =
             n_steps.is_multiple_of(4096) && ctx.started.elapsed().as_secs_f64() > s.wall_budget_s;
         let done = out == StepOutcome::ReachedStop;
-        if tr.n_blocks() != last_blocks || done || wall_hit {
-            last_blocks = tr.n_blocks();
-            let est = tr.estimate();
-            let decided = if tr.t_measured() >= s.lyap_min_s * (1.0 - 1e-9) {
+        if closed || done || wall_hit {
+            let est = tr.estimate_at_blocks(s.n_batches);
+            let decided = if est.t_measured >= s.lyap_min_s * (1.0 - 1e-9) {
                 decide(&est.exponents, &est.stderr, s)
             } else {
                 None
