@@ -13,6 +13,10 @@ test:
 test-long:
     cargo test --workspace --profile ci -- --ignored --nocapture
 
+# The Slurm test of CI (as root: installs Slurm and munge, starts a throw-away cluster).
+test-slurm:
+    bash tests/slurm/ci.sh
+
 # Format and lint as CI expects.
 lint:
     cargo fmt --all -- --check
@@ -30,3 +34,4 @@ sweep-quick:
 # The paper's Fig. 5 grid (64 points; about an hour on 2 cores).
 sweep-paper:
     cargo run --release -- sweep sweeps/paper-fig5.json
+

@@ -32,6 +32,10 @@ pub enum Command {
     Check(CheckArgs),
     /// Redraw the phase diagram of a results directory from its points.jsonl.
     Diagram(DiagramArgs),
+    /// Merge the shards (points.<I>.jsonl) of a results directory into points.jsonl, the summary and the diagram.
+    Merge(MergeArgs),
+    /// Write (and with --submit, submit) a Slurm job array that runs a sweep as shards, and its merge.
+    Slurm(SlurmArgs),
 }
 
 /// One parameter point; the constants default to the paper's.
@@ -221,6 +225,11 @@ pub struct SweepArgs {
     /// Move an existing output directory aside (to DIR.old-N) and start afresh.
     #[arg(long)]
     pub force_new: bool,
+    /// Classify only shard I of N (0-based, 0 <= I < N) into DIR/points.<I>.jsonl; combine
+    /// the shards with `peel merge DIR`. Default: from SLURM_ARRAY_TASK_ID and
+    /// SLURM_ARRAY_TASK_COUNT when both are set (an --array=0-(N-1) job array).
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     /// Testing only: replace the classifier by a fake that sleeps N ms per point and
     /// returns a synthetic, deterministic result.
     #[arg(long, hide = true, value_name = "N")]
@@ -247,6 +256,49 @@ pub struct CheckArgs {
 pub struct DiagramArgs {
     /// Results directory (with points.jsonl).
     pub dir: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Results directory of a sharded sweep (sweep.json, points.<I>.jsonl, shard.<I>.json).
+    pub dir: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct SlurmArgs {
+    /// Sweep definition (JSON).
+    pub file: PathBuf,
+    /// Array tasks: the sweep is split into this many shards, task I running shard I/N.
+    #[arg(long, short = 'n', value_name = "N")]
+    pub tasks: usize,
+    /// Slurm partition (sbatch --partition).
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Time limit of each task and of the merge (sbatch --time, e.g. 2:00:00).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// Slurm account (sbatch --account).
+    #[arg(long)]
+    pub account: Option<String>,
+    /// CPUs per task (sbatch --cpus-per-task); each task classifies on this many threads.
+    #[arg(long, value_name = "C", default_value_t = 1)]
+    pub cpus_per_task: usize,
+    /// Job name (default: peel-<sweep name>; the merge job adds -merge).
+    #[arg(long)]
+    pub job_name: Option<String>,
+    /// Any other sbatch option, as an extra #SBATCH line (repeatable), e.g. --sbatch-option=--mem=4G.
+    #[arg(long, value_name = "OPTION", allow_hyphen_values = true)]
+    pub sbatch_option: Vec<String>,
+    /// Output directory (default: the definition's `output`, else results/<name>); the
+    /// scripts and job logs go to DIR/slurm/.
+    #[arg(long, short = 'o', value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Submit the array, then the merge with --dependency=afterok:<array job id>.
+    #[arg(long)]
+    pub submit: bool,
+    /// Testing only: the tasks run `peel sweep --fake-classify-ms N`.
+    #[arg(long, hide = true, value_name = "N")]
+    pub fake_classify_ms: Option<u64>,
 }
 
 pub fn parse() -> Result<Cli, clap::Error> {

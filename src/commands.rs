@@ -27,6 +27,8 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Sweep(a) => crate::sweep_cmd::sweep(a),
         Command::Check(a) => crate::sweep_cmd::check(a),
         Command::Diagram(a) => crate::sweep_cmd::diagram(a),
+        Command::Merge(a) => crate::cluster_cmd::merge(a),
+        Command::Slurm(a) => crate::cluster_cmd::slurm(a),
     }
 }
 

@@ -2,6 +2,7 @@
 //! [`cli`], then the library crates do the work; errors are mapped to exit codes here only.
 
 mod cli;
+mod cluster_cmd;
 mod commands;
 mod output;
 mod sweep_cmd;

@@ -1,5 +1,5 @@
 //! `peel classify`, `peel sweep`, `peel check` and `peel diagram`: the front end of
-//! peel-sweep.
+//! peel-sweep (`peel merge` and `peel slurm` are in `cluster_cmd`).
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -25,12 +25,12 @@ use crate::UsageError;
 const QUICK_SWEEP: &str = include_str!("../sweeps/quick.json");
 const QUICK_SWEEP_NAME: &str = "sweeps/quick.json (built in)";
 
-fn usage(msg: impl Into<String>) -> anyhow::Error {
+pub(crate) fn usage(msg: impl Into<String>) -> anyhow::Error {
     UsageError(msg.into()).into()
 }
 
 /// Errors in the user's definition or output directory exit with 2, the rest with 1.
-fn sweep_err(e: SweepError) -> anyhow::Error {
+pub(crate) fn sweep_err(e: SweepError) -> anyhow::Error {
     if e.is_usage() {
         usage(e.to_string())
     } else {
@@ -142,7 +142,7 @@ fn evidence(r: &PointResult) -> Vec<String> {
     out
 }
 
-fn point_label(i: f64, m: f64, v: f64) -> String {
+pub(crate) fn point_label(i: f64, m: f64, v: f64) -> String {
     format!("I = {i:e} kg m², m = {m:e} kg, V = {v} m/s")
 }
 
@@ -169,7 +169,7 @@ pub fn classify_cmd(a: ClassifyArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn fmt_duration(s: f64) -> String {
+pub(crate) fn fmt_duration(s: f64) -> String {
     let s = s.max(0.0).round() as u64;
     match s {
         0..=59 => format!("{s}s"),
@@ -185,13 +185,24 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
     }
     .map_err(sweep_err)?;
     let threads = threads_of(a.threads)?;
+    let shard = crate::cluster_cmd::shard_of(a.shard.as_deref())?;
+    if let (Some((s, from)), true) = (shard, a.force_new) {
+        return Err(usage(format!(
+            "--force-new cannot be used for shard {s} (from {from}): the other shards share \
+             the directory"
+        )));
+    }
     let out_dir = a.out.clone().unwrap_or_else(|| def.default_output());
     let opts = RunOptions {
         out_dir: out_dir.clone(),
         threads,
         force_new: a.force_new,
+        shard: shard.map(|(s, _)| s),
     };
-    let total = def.len();
+    let total = match shard {
+        Some((s, _)) => peel_sweep::shard::shard_points(&def, s).len(),
+        None => def.len(),
+    };
     let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
         let pb = ProgressBar::new(total as u64);
         pb.set_style(
@@ -207,13 +218,23 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         Some(pb) => pb.println(msg),
         None => eprintln!("{msg}"),
     };
-    log(format!(
-        "peel sweep: {} ({} points, fingerprint {}) -> {}",
-        def.name,
-        total,
-        def.fingerprint(),
-        out_dir.display()
-    ));
+    match shard {
+        Some((s, from)) => log(format!(
+            "peel sweep: {} shard {s} (from {from}): {} of {} points, fingerprint {} -> {}",
+            def.name,
+            total,
+            def.len(),
+            def.fingerprint(),
+            out_dir.join(s.points_file()).display()
+        )),
+        None => log(format!(
+            "peel sweep: {} ({} points, fingerprint {}) -> {}",
+            def.name,
+            total,
+            def.fingerprint(),
+            out_dir.display()
+        )),
+    }
     let started = Mutex::new(Instant::now());
     let progress = |p: &Progress<'_>| {
         let Some(r) = p.last else {
@@ -277,6 +298,22 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         pb.finish_and_clear();
     }
     let summary = result.map_err(sweep_err)?;
+    if let Some((s, _)) = shard {
+        eprintln!(
+            "peel sweep: shard {s}: {} points ({} computed, {} resumed) on {} threads in {}; \
+             wrote {}; when all {} shards are done: peel merge {}",
+            summary.points,
+            summary.computed,
+            summary.resumed,
+            summary.threads,
+            fmt_duration(summary.wall_s_run),
+            out_dir.join(s.points_file()).display(),
+            s.count,
+            out_dir.display()
+        );
+        print!("{}", summary.table());
+        return Ok(ExitCode::SUCCESS);
+    }
     let files = diagram::draw_dir(&out_dir).map_err(sweep_err)?;
     eprintln!(
         "peel sweep: {} points ({} computed, {} resumed) on {} threads in {}; wrote {}, {}, {}, {}",

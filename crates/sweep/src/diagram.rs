@@ -24,10 +24,10 @@ use crate::{Class, PointResult, SweepError};
 pub const SVG_FILE: &str = "phase-diagram.svg";
 pub const PNG_FILE: &str = "phase-diagram.png";
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 static DEJAVU_SANS: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
-fn register_font() -> Result<(), String> {
+pub(crate) fn register_font() -> Result<(), String> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
         plotters::style::register_font(FONT, FontStyle::Normal, DEJAVU_SANS)
@@ -134,7 +134,7 @@ fn symbol<DB: DrawingBackend>(
 const SUPERSCRIPTS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
 
 /// `10⁻⁵`, `3·10⁻⁵`, or plain decimals near 1.
-fn tick_label(v: f64) -> String {
+pub(crate) fn tick_label(v: f64) -> String {
     if !(v.is_finite() && v > 0.0) {
         return String::new();
     }

@@ -52,6 +52,22 @@ pub enum SweepError {
         dir.display()
     )]
     Unidentified { dir: PathBuf, reason: String },
+    /// A shard's results belong to a different sweep definition (its `shard.<I>.json` has
+    /// another fingerprint than the directory's `sweep.json` or this definition).
+    #[error(
+        "{} belongs to a different sweep (fingerprint {found}, expected {expected}); \
+         refusing to mix it in",
+        path.display()
+    )]
+    ForeignShard {
+        path: PathBuf,
+        found: String,
+        expected: String,
+    },
+    /// A shard cannot be run or merged as asked (another partition of the same directory, a
+    /// shard file without its `shard.<I>.json`, …).
+    #[error("{}: {message}", path.display())]
+    ShardConflict { path: PathBuf, message: String },
     /// A results file has a record that cannot be read (other than a torn last line).
     #[error("{}: line {line}: {message}", path.display())]
     Corrupt {
@@ -89,6 +105,8 @@ impl SweepError {
                 | SweepError::Field { .. }
                 | SweepError::Changed { .. }
                 | SweepError::Unidentified { .. }
+                | SweepError::ForeignShard { .. }
+                | SweepError::ShardConflict { .. }
                 | SweepError::NoPoints { .. }
         )
     }

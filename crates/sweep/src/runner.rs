@@ -11,6 +11,13 @@
 //!   or completion order, `wall_s` aside.
 //! - `summary.json`: counts per class, a per-V table, wall times ([`SweepSummary`]).
 //!
+//! A sharded run ([`RunOptions::shard`], see [`crate::shard`]) classifies only its shard's
+//! points, into `points.<I>.jsonl` (same appending, resume and final sort), records its
+//! partition in `shard.<I>.json`, and writes no `summary.json`: [`crate::shard::merge`]
+//! combines the shards. Several shards may start at once in one directory: `sweep.json` is
+//! created atomically (temporary file hard-linked into place) and an identical existing one
+//! is accepted.
+//!
 //! # Resume
 //!
 //! Rerunning a definition into a directory that holds a `sweep.json` with the same
@@ -39,15 +46,13 @@ use rayon::prelude::*;
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize, Serializer};
 
+use crate::shard::{self, MergeInfo, Shard};
 use crate::{classify, Class, ClassifierSettings, PointResult, SweepDefinition, SweepError};
 
 /// File names inside an output directory.
 pub const POINTS_FILE: &str = "points.jsonl";
 pub const SWEEP_FILE: &str = "sweep.json";
 pub const SUMMARY_FILE: &str = "summary.json";
-/// The temporary file of the final sorted rewrite (matches `.gitignore`'s
-/// `/results/*/points.*.jsonl.tmp`).
-const SORTED_TMP: &str = "points.sorted.jsonl.tmp";
 
 /// How to run a sweep.
 #[derive(Debug, Clone)]
@@ -57,7 +62,10 @@ pub struct RunOptions {
     /// Worker threads; 0 = rayon's default (all cores, or `RAYON_NUM_THREADS`).
     pub threads: usize,
     /// Move an existing output directory aside (to `<dir>.old-N`) and start afresh.
+    /// Refused for a sharded run (the other shards share the directory).
     pub force_new: bool,
+    /// Classify only this shard's points, into `points.<I>.jsonl` (no `summary.json`).
+    pub shard: Option<Shard>,
 }
 
 impl RunOptions {
@@ -66,6 +74,7 @@ impl RunOptions {
             out_dir: out_dir.into(),
             threads: 0,
             force_new: false,
+            shard: None,
         }
     }
 }
@@ -173,6 +182,9 @@ pub struct SweepSummary {
     pub wall_s_points: f64,
     /// Share of `wall_s_points` spent on the points of each class.
     pub wall_share: BTreeMap<&'static str, f64>,
+    /// For a summary written by [`crate::shard::merge`]: what was merged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub merge: Option<MergeInfo>,
     #[serde(skip)]
     pub out_dir: PathBuf,
     #[serde(skip)]
@@ -236,6 +248,7 @@ impl SweepSummary {
             wall_s_run: 0.0,
             wall_s_points: total_wall,
             wall_share,
+            merge: None,
             out_dir: PathBuf::new(),
             moved_aside: None,
         }
@@ -403,6 +416,12 @@ pub fn read_points(path: &Path) -> Result<Vec<PointResult>, SweepError> {
     Ok(load_points(path)?.points)
 }
 
+/// [`read_points`], and whether a torn last line was skipped.
+pub fn read_points_checked(path: &Path) -> Result<(Vec<PointResult>, bool), SweepError> {
+    let loaded = load_points(path)?;
+    Ok((loaded.points, loaded.torn))
+}
+
 /// The key points are matched on: the bits of (velocity, inertia, mass).
 type Key = (u64, u64, u64);
 
@@ -532,7 +551,7 @@ fn to_line(r: &PointResult) -> Result<String, serde_json::Error> {
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
-fn write_atomic(path: &Path, tmp_name: &str, bytes: &[u8]) -> Result<(), SweepError> {
+pub(crate) fn write_atomic(path: &Path, tmp_name: &str, bytes: &[u8]) -> Result<(), SweepError> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let tmp = dir.join(tmp_name);
     let mut f = File::create(&tmp).map_err(|e| SweepError::io("create", &tmp, e))?;
@@ -589,6 +608,18 @@ where
     let start = Instant::now();
     let dir = opts.out_dir.as_path();
     let fingerprint = def.fingerprint();
+    let points_name = match opts.shard {
+        Some(s) => s.points_file(),
+        None => POINTS_FILE.to_string(),
+    };
+    if opts.force_new && opts.shard.is_some() {
+        return Err(SweepError::ShardConflict {
+            path: dir.to_path_buf(),
+            message: "a sharded run cannot start afresh (force_new): the other shards share \
+                      the directory; move it aside before starting the shards"
+                .into(),
+        });
+    }
 
     // 1. The directory: move aside, refuse, or resume.
     let mut moved_aside = None;
@@ -623,7 +654,10 @@ where
                     })
                 }
             }
-        } else if std::fs::metadata(dir.join(POINTS_FILE)).is_ok_and(|m| m.len() > 0) {
+        } else if [POINTS_FILE, points_name.as_str()]
+            .iter()
+            .any(|f| std::fs::metadata(dir.join(f)).is_ok_and(|m| m.len() > 0))
+        {
             return Err(SweepError::Unidentified {
                 dir: dir.to_path_buf(),
                 reason: "no sweep.json".into(),
@@ -631,23 +665,19 @@ where
         }
     }
     std::fs::create_dir_all(dir).map_err(|e| SweepError::io("create", dir, e))?;
-    let sweep_path = dir.join(SWEEP_FILE);
-    if !sweep_path.exists() {
-        let sf = SweepFile {
-            fingerprint: fingerprint.clone(),
-            version: env!("CARGO_PKG_VERSION").to_string(),
-            definition: serde_json::to_value(def)
-                .map_err(|e| SweepError::io("serialise", &sweep_path, std::io::Error::other(e)))?,
-        };
-        let mut text = serde_json::to_string_pretty(&sf).expect("serialisable");
-        text.push('\n');
-        write_atomic(&sweep_path, "sweep.json.tmp", text.as_bytes())?;
-    }
+    ensure_sweep_file(dir, def, &fingerprint)?;
+    let all = match opts.shard {
+        Some(s) => {
+            let mine = shard::shard_points(def, s);
+            shard::claim(dir, def, s, mine.len())?;
+            mine
+        }
+        None => def.points(),
+    };
 
     // 2. What is done already.
-    let points_path = dir.join(POINTS_FILE);
+    let points_path = dir.join(&points_name);
     let loaded = load_points(&points_path)?;
-    let all = def.points();
     let index: HashMap<Key, usize> = all
         .iter()
         .enumerate()
@@ -661,8 +691,13 @@ where
                 path: points_path.clone(),
                 line: line + 1,
                 message: format!(
-                    "point (I = {}, m = {}, V = {}) is not in the sweep",
-                    r.inertia, r.mass, r.velocity
+                    "point (I = {}, m = {}, V = {}) is not in the sweep{}",
+                    r.inertia,
+                    r.mass,
+                    r.velocity,
+                    opts.shard
+                        .map(|s| format!(" (shard {s})"))
+                        .unwrap_or_default()
                 ),
             });
         };
@@ -770,13 +805,9 @@ where
         .map_err(|e| SweepError::io("sync", &points_path, e))?;
     drop(file);
 
-    // 4. The sorted file and the summary.
-    sort_points(&mut results);
-    let mut text = String::with_capacity(results.len() * 600);
-    for r in &results {
-        text.push_str(&to_line(r).expect("serialised before"));
-    }
-    write_atomic(&points_path, SORTED_TMP, text.as_bytes())?;
+    // 4. The sorted file and the summary (a shard's summary is only returned: the merge
+    // writes summary.json).
+    write_sorted_points(&points_path, &mut results)?;
     let mut summary = SweepSummary::from_points(&def.name, &fingerprint, &results);
     summary.computed = computed;
     summary.resumed = resumed;
@@ -784,8 +815,91 @@ where
     summary.wall_s_run = start.elapsed().as_secs_f64();
     summary.out_dir = dir.to_path_buf();
     summary.moved_aside = moved_aside;
-    write_summary(dir, &summary)?;
+    if opts.shard.is_none() {
+        write_summary(dir, &summary)?;
+    }
     Ok(summary)
+}
+
+/// Sorts `results` by (V, I, m) ([`sort_points`]) and writes them to `path`, one JSON line
+/// each, through a temporary file and a rename (`<stem>.sorted.jsonl.tmp`, which matches
+/// `.gitignore`'s `/results/*/points.*.jsonl.tmp`). The bytes depend only on the results.
+pub fn write_sorted_points(path: &Path, results: &mut [PointResult]) -> Result<(), SweepError> {
+    sort_points(results);
+    let mut text = String::with_capacity(results.len() * 600);
+    for r in results.iter() {
+        let line = to_line(r).map_err(|e| {
+            SweepError::io("serialise a record for", path, std::io::Error::other(e))
+        })?;
+        text.push_str(&line);
+    }
+    let stem = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .and_then(|n| n.strip_suffix(".jsonl"))
+        .unwrap_or("points");
+    write_atomic(path, &format!("{stem}.sorted.jsonl.tmp"), text.as_bytes())
+}
+
+/// Makes sure `dir/sweep.json` describes `def`: creates it if absent, atomically even
+/// against other processes creating it at the same moment (a temporary file hard-linked
+/// into place, which fails if the file exists), and accepts an existing file only with the
+/// same fingerprint.
+fn ensure_sweep_file(
+    dir: &Path,
+    def: &SweepDefinition,
+    fingerprint: &str,
+) -> Result<(), SweepError> {
+    let path = dir.join(SWEEP_FILE);
+    let check = || match read_sweep_file(dir) {
+        Ok(sf) if sf.fingerprint == fingerprint => Ok(()),
+        Ok(sf) => Err(SweepError::Changed {
+            dir: dir.to_path_buf(),
+            found: sf.fingerprint,
+            expected: fingerprint.to_string(),
+        }),
+        Err(e) => Err(SweepError::Unidentified {
+            dir: dir.to_path_buf(),
+            reason: e.to_string(),
+        }),
+    };
+    if path.exists() {
+        return check();
+    }
+    let sf = SweepFile {
+        fingerprint: fingerprint.to_string(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        definition: serde_json::to_value(def)
+            .map_err(|e| SweepError::io("serialise", &path, std::io::Error::other(e)))?,
+    };
+    let mut text = serde_json::to_string_pretty(&sf).expect("serialisable");
+    text.push('\n');
+    // Unique among processes, also on different hosts sharing the directory.
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.subsec_nanos())
+        .unwrap_or(0);
+    let tmp_name = format!("sweep.json.tmp.{}.{nanos}", std::process::id());
+    let tmp = dir.join(&tmp_name);
+    let write_tmp = || -> Result<(), SweepError> {
+        let mut f = File::create(&tmp).map_err(|e| SweepError::io("create", &tmp, e))?;
+        f.write_all(text.as_bytes())
+            .and_then(|_| f.sync_all())
+            .map_err(|e| SweepError::io("write", &tmp, e))
+    };
+    write_tmp()?;
+    let linked = std::fs::hard_link(&tmp, &path);
+    let _ = std::fs::remove_file(&tmp);
+    match linked {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => check(),
+        // A file system without hard links: rename (the last writer wins; they agree if
+        // they pass the check).
+        Err(_) => {
+            write_atomic(&path, &tmp_name, text.as_bytes())?;
+            check()
+        }
+    }
 }
 
 /// Writes `summary.json` into `dir`.

@@ -75,6 +75,7 @@ fn opts(dir: &Path, threads: usize) -> RunOptions {
         out_dir: dir.to_path_buf(),
         threads,
         force_new: false,
+        shard: None,
     }
 }
 

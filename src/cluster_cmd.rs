@@ -1,0 +1,487 @@
+//! `peel merge` and `peel slurm`: running a sweep as shards on a cluster and combining them.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+use anyhow::{bail, Context, Result};
+use peel_sweep::runner::{self, POINTS_FILE, SUMMARY_FILE, SWEEP_FILE};
+use peel_sweep::shard::{self, MAX_SHARDS};
+use peel_sweep::{diagram, Shard, SweepDefinition, SweepError};
+
+use crate::cli::{MergeArgs, SlurmArgs};
+use crate::sweep_cmd::{fmt_duration, point_label, sweep_err, usage};
+
+/// The directory of the generated scripts and the job logs, inside the results directory.
+pub const SLURM_DIR: &str = "slurm";
+
+pub fn merge(a: MergeArgs) -> Result<ExitCode> {
+    let dir = a.dir;
+    if !dir.is_dir() {
+        return Err(usage(format!("{}: not a directory", dir.display())));
+    }
+    let report = peel_sweep::merge(&dir).map_err(sweep_err)?;
+    eprintln!(
+        "peel merge: {} ({} points, fingerprint {}) in {}",
+        report.name,
+        report.total,
+        report.fingerprint,
+        dir.display()
+    );
+    for s in &report.sources {
+        eprintln!(
+            "peel merge: {}{}: {}{}",
+            s.path.display(),
+            s.shard.map(|s| format!(" (shard {s})")).unwrap_or_default(),
+            points(s.records),
+            if s.torn {
+                " (a torn last line skipped)"
+            } else {
+                ""
+            }
+        );
+    }
+    if report.shard_counts.len() > 1 {
+        eprintln!(
+            "peel merge: warning: shards of several partitions (N = {:?}); every point is \
+             still matched exactly",
+            report.shard_counts
+        );
+    }
+    if report.duplicates > 0 {
+        eprintln!(
+            "peel merge: {} found more than once with the same result, kept once",
+            points(report.duplicates)
+        );
+    }
+    if !report.conflicts.is_empty() {
+        for c in &report.conflicts {
+            eprintln!(
+                "peel merge: CONFLICT {}: different results in {} and {}",
+                point_label(c.inertia, c.mass, c.velocity),
+                c.first.display(),
+                c.second.display()
+            );
+        }
+        eprintln!(
+            "peel merge: {} with conflicting results; nothing written (remove the wrong \
+             shard file and merge again)",
+            points(report.conflicts.len())
+        );
+        return Ok(ExitCode::from(1));
+    }
+    let summary = report
+        .summary
+        .as_ref()
+        .expect("a merge without conflicts writes a summary");
+    let files = diagram::draw_dir(&dir).map_err(sweep_err)?;
+    eprintln!(
+        "peel merge: {} of {} points in {}; wrote {}, {}, {}, {}",
+        summary.points,
+        report.total,
+        fmt_duration(summary.wall_s_run),
+        dir.join(POINTS_FILE).display(),
+        dir.join(SUMMARY_FILE).display(),
+        files.svg.display(),
+        files.png.display()
+    );
+    if !report.missing.is_empty() {
+        eprintln!(
+            "peel merge: MISSING {} of {} points:",
+            report.missing.len(),
+            report.total
+        );
+        for m in &report.missing {
+            eprintln!(
+                "peel merge:   {}{}",
+                point_label(m.inertia, m.mass, m.velocity),
+                m.shard.map(|s| format!(" (shard {s})")).unwrap_or_default()
+            );
+        }
+        for s in &report.absent_shards {
+            eprintln!(
+                "peel merge: shard {s} has not started (no {} in {})",
+                s.points_file(),
+                dir.display()
+            );
+        }
+        let rerun = report.shards_to_rerun();
+        if !rerun.is_empty() {
+            let list: Vec<String> = rerun.iter().map(|s| s.to_string()).collect();
+            let script = dir.join(SLURM_DIR).join("sweep.sbatch");
+            let ids: Vec<String> = rerun.iter().map(|s| s.index.to_string()).collect();
+            let one = match rerun.as_slice() {
+                [s] => s.to_string(),
+                _ => "I/N".to_string(),
+            };
+            eprintln!(
+                "peel merge: rerun shard{} {} (`peel sweep FILE --shard {one} --out {}`{}), \
+                 then merge again",
+                if rerun.len() > 1 { "s" } else { "" },
+                list.join(", "),
+                dir.display(),
+                if script.exists() {
+                    format!(
+                        ", or `sbatch --array={} {}`",
+                        ids.join(","),
+                        script.display()
+                    )
+                } else {
+                    String::new()
+                }
+            );
+        }
+    }
+    print!("{}", summary.table());
+    Ok(if report.missing.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// `"1 point"`, `"2 points"`.
+fn points(n: usize) -> String {
+    format!("{n} point{}", if n == 1 { "" } else { "s" })
+}
+
+/// `s` quoted for a POSIX shell.
+fn sh_quote(s: &str) -> String {
+    if !s.is_empty()
+        && s.bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b"_./:=@+,-".contains(&b))
+    {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', r"'\''"))
+    }
+}
+
+/// Paths and values go into `#SBATCH` lines, which sbatch splits on white space and where
+/// `%` is a pattern: refuse what would be misread.
+fn sbatch_safe(what: &str, s: &str) -> Result<()> {
+    if s.is_empty()
+        || s.chars().any(|c| {
+            c.is_whitespace() || c.is_control() || matches!(c, '%' | '"' | '\'' | '\\' | '$' | '`')
+        })
+    {
+        return Err(usage(format!(
+            "{what} {s:?}: a value in an sbatch script may not be empty or contain white \
+             space, quotes, %, $, ` or \\"
+        )));
+    }
+    Ok(())
+}
+
+fn absolute(p: &Path) -> Result<PathBuf> {
+    let abs = if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .context("cannot read the working directory")?
+            .join(p)
+    };
+    // Tidy `./` components; `..` is kept (the directory may not exist yet).
+    Ok(abs.components().collect())
+}
+
+fn path_str(what: &str, p: &Path) -> Result<String> {
+    let s = p
+        .to_str()
+        .ok_or_else(|| usage(format!("{what} {}: not valid UTF-8", p.display())))?;
+    sbatch_safe(what, s)?;
+    Ok(s.to_string())
+}
+
+/// The `#SBATCH` lines every job of the array shares.
+fn common_options(a: &SlurmArgs, out: &mut String) {
+    if let Some(p) = &a.partition {
+        let _ = writeln!(out, "#SBATCH --partition={p}");
+    }
+    if let Some(t) = &a.time {
+        let _ = writeln!(out, "#SBATCH --time={t}");
+    }
+    if let Some(acc) = &a.account {
+        let _ = writeln!(out, "#SBATCH --account={acc}");
+    }
+    for o in &a.sbatch_option {
+        let _ = writeln!(out, "#SBATCH {o}");
+    }
+}
+
+/// The job id in the output of `sbatch --parsable` (`ID` or `ID;CLUSTER`).
+fn parse_job_id(stdout: &str) -> Option<String> {
+    let id = stdout.trim().split(';').next()?.trim();
+    (!id.is_empty() && id.bytes().all(|b| b.is_ascii_digit())).then(|| id.to_string())
+}
+
+fn sbatch(args: &[&str]) -> Result<String> {
+    let out = Command::new("sbatch")
+        .arg("--parsable")
+        .args(args)
+        .output()
+        .context("cannot run sbatch (is Slurm installed and on PATH?)")?;
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    if !out.status.success() {
+        bail!(
+            "sbatch {} failed ({}): {}",
+            args.join(" "),
+            out.status,
+            String::from_utf8_lossy(&out.stderr).trim()
+        );
+    }
+    parse_job_id(&stdout)
+        .ok_or_else(|| anyhow::anyhow!("sbatch printed no job id: {:?}", stdout.trim()))
+}
+
+pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
+    let def = SweepDefinition::from_file(&a.file).map_err(sweep_err)?;
+    let n = a.tasks;
+    if n == 0 || n > MAX_SHARDS {
+        return Err(usage(format!(
+            "--tasks must be between 1 and {MAX_SHARDS}, got {n}"
+        )));
+    }
+    if n > def.len() {
+        return Err(usage(format!(
+            "--tasks {n}: the sweep has only {} points",
+            def.len()
+        )));
+    }
+    if a.cpus_per_task == 0 {
+        return Err(usage("--cpus-per-task must be at least 1"));
+    }
+    for (what, v) in [
+        ("--partition", &a.partition),
+        ("--time", &a.time),
+        ("--account", &a.account),
+        ("--job-name", &a.job_name),
+    ] {
+        if let Some(v) = v {
+            sbatch_safe(what, v)?;
+        }
+    }
+    for o in &a.sbatch_option {
+        if !o.starts_with('-') || o.contains('\n') {
+            return Err(usage(format!(
+                "--sbatch-option {o:?}: expected one sbatch option, e.g. --mem=4G"
+            )));
+        }
+    }
+    let def_path = std::fs::canonicalize(&a.file)
+        .with_context(|| format!("cannot resolve {}", a.file.display()))?;
+    let def_s = path_str("the definition", &def_path)?;
+    let out_dir = absolute(&a.out.clone().unwrap_or_else(|| def.default_output()))?;
+    let out_s = path_str("the output directory", &out_dir)?;
+    let cwd = std::env::current_dir().context("cannot read the working directory")?;
+    let cwd_s = path_str("the working directory", &cwd)?;
+    let exe = std::env::current_exe()
+        .and_then(std::fs::canonicalize)
+        .context("cannot find the peel binary")?;
+    let exe_s = exe
+        .to_str()
+        .ok_or_else(|| usage(format!("{}: not valid UTF-8", exe.display())))?
+        .to_string();
+    let job_name = a
+        .job_name
+        .clone()
+        .unwrap_or_else(|| format!("peel-{}", def.name));
+
+    // Refuse now what every task would refuse: another sweep, another partition.
+    if out_dir.join(SWEEP_FILE).exists() {
+        let sf = runner::read_sweep_file(&out_dir).map_err(sweep_err)?;
+        if sf.fingerprint != def.fingerprint() {
+            return Err(sweep_err(SweepError::Changed {
+                dir: out_dir,
+                found: sf.fingerprint,
+                expected: def.fingerprint(),
+            }));
+        }
+    }
+    let counts = shard::existing_shard_counts(&out_dir, &def).map_err(sweep_err)?;
+    if let Some(other) = counts.iter().find(|&&c| c != n) {
+        return Err(usage(format!(
+            "{} holds shards of a {other}-way partition: use --tasks {other}, or another --out",
+            out_dir.display()
+        )));
+    }
+
+    let slurm_dir = out_dir.join(SLURM_DIR);
+    std::fs::create_dir_all(&slurm_dir)
+        .with_context(|| format!("cannot create {}", slurm_dir.display()))?;
+    let logs = format!("{out_s}/{SLURM_DIR}");
+    let sweep_script = slurm_dir.join("sweep.sbatch");
+    let merge_script = slurm_dir.join("merge.sbatch");
+    let submit_script = slurm_dir.join("submit.sh");
+    let q = |p: &Path| sh_quote(&p.to_string_lossy());
+    let fake = a
+        .fake_classify_ms
+        .map(|ms| format!(" --fake-classify-ms {ms}"))
+        .unwrap_or_default();
+    let last = n - 1;
+
+    let mut s = String::new();
+    let _ = writeln!(s, "#!/bin/bash");
+    let _ = writeln!(
+        s,
+        "# Generated by `peel slurm` (peel {}): sweep {:?} ({} points, fingerprint {}) as an\n\
+         # array of {n} tasks; task I runs shard I/{n} (0-based) into {out_s}.\n\
+         # Submit the array and the merge with `bash {}`, or by hand:\n\
+         #   jid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jid {}\n\
+         # Rerun task I after a failure: sbatch --array=I {}; then peel merge {}",
+        env!("CARGO_PKG_VERSION"),
+        def.name,
+        def.len(),
+        def.fingerprint(),
+        q(&submit_script),
+        q(&sweep_script),
+        q(&merge_script),
+        q(&sweep_script),
+        sh_quote(&out_s),
+    );
+    let _ = writeln!(s, "#SBATCH --job-name={job_name}");
+    let _ = writeln!(s, "#SBATCH --array=0-{last}");
+    let _ = writeln!(s, "#SBATCH --ntasks=1");
+    let _ = writeln!(s, "#SBATCH --cpus-per-task={}", a.cpus_per_task);
+    let _ = writeln!(s, "#SBATCH --chdir={cwd_s}");
+    let _ = writeln!(s, "#SBATCH --output={logs}/sweep-%A_%a.out");
+    let _ = writeln!(s, "#SBATCH --error={logs}/sweep-%A_%a.err");
+    common_options(&a, &mut s);
+    let _ = writeln!(s, "set -euo pipefail");
+    let _ = writeln!(
+        s,
+        "exec {} sweep {} --out {} --quiet --threads \"${{SLURM_CPUS_PER_TASK:-{}}}\" \
+         --shard \"${{SLURM_ARRAY_TASK_ID}}/{n}\"{fake}",
+        sh_quote(&exe_s),
+        sh_quote(&def_s),
+        sh_quote(&out_s),
+        a.cpus_per_task
+    );
+
+    let mut m = String::new();
+    let _ = writeln!(m, "#!/bin/bash");
+    let _ = writeln!(
+        m,
+        "# Generated by `peel slurm`: merges the {n} shards of {out_s}; submitted with\n\
+         # --dependency=afterok:<array job id> (cancelled if a task fails: rerun it, then merge)."
+    );
+    let _ = writeln!(m, "#SBATCH --job-name={job_name}-merge");
+    let _ = writeln!(m, "#SBATCH --ntasks=1");
+    let _ = writeln!(m, "#SBATCH --cpus-per-task=1");
+    let _ = writeln!(m, "#SBATCH --kill-on-invalid-dep=yes");
+    let _ = writeln!(m, "#SBATCH --chdir={cwd_s}");
+    let _ = writeln!(m, "#SBATCH --output={logs}/merge-%j.out");
+    let _ = writeln!(m, "#SBATCH --error={logs}/merge-%j.err");
+    common_options(&a, &mut m);
+    let _ = writeln!(m, "set -euo pipefail");
+    let _ = writeln!(m, "exec {} merge {}", sh_quote(&exe_s), sh_quote(&out_s));
+
+    let sub = format!(
+        "#!/bin/bash\n\
+         # Generated by `peel slurm`: submits the array of {n} tasks, then the merge as a job\n\
+         # that runs when every task has succeeded.\n\
+         set -euo pipefail\n\
+         array=$(sbatch --parsable {sweep})\n\
+         array=${{array%%;*}}\n\
+         merge=$(sbatch --parsable --dependency=afterok:\"$array\" {merge})\n\
+         merge=${{merge%%;*}}\n\
+         echo \"array job: $array\"\n\
+         echo \"merge job: $merge\"\n",
+        sweep = q(&sweep_script),
+        merge = q(&merge_script),
+    );
+    for (path, text) in [
+        (&sweep_script, &s),
+        (&merge_script, &m),
+        (&submit_script, &sub),
+    ] {
+        write_executable(path, text)?;
+    }
+    let sizes = shard::shard_sizes(&def, n);
+    let total_cost: f64 = sizes.values().map(|v| v.1).sum();
+    let max_cost = sizes.values().map(|v| v.1).fold(0.0, f64::max);
+    let counts: Vec<usize> = sizes.values().map(|v| v.0).collect();
+    eprintln!(
+        "peel slurm: {} ({} points) in {n} tasks of {}..{} points (largest expected cost {:.0}% \
+         of the total, ideal {:.0}%), logs in {logs}",
+        def.name,
+        def.len(),
+        counts.iter().min().unwrap_or(&0),
+        counts.iter().max().unwrap_or(&0),
+        100.0 * max_cost / total_cost.max(f64::MIN_POSITIVE),
+        100.0 / n as f64
+    );
+    println!("sweep script: {}", sweep_script.display());
+    println!("merge script: {}", merge_script.display());
+    println!("submit script: {}", submit_script.display());
+    if !a.submit {
+        eprintln!(
+            "peel slurm: submit with `bash {}` (or rerun with --submit)",
+            submit_script.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let sweep_s = sweep_script.to_string_lossy().into_owned();
+    let merge_s = merge_script.to_string_lossy().into_owned();
+    let array = sbatch(&[&sweep_s])?;
+    println!("array job: {array}");
+    let dep = format!("--dependency=afterok:{array}");
+    let merge_job = sbatch(&[&dep, &merge_s]).with_context(|| {
+        format!(
+            "the array job {array} is submitted, but not the merge: submit it with \
+             `sbatch {dep} {merge_s}`"
+        )
+    })?;
+    println!("merge job: {merge_job}");
+    eprintln!(
+        "peel slurm: submitted array job {array} (tasks 0-{last}) and merge job {merge_job} \
+         (after all tasks succeed); watch with `squeue -j {array},{merge_job}`"
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_executable(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755))
+            .with_context(|| format!("cannot make {} executable", path.display()))?;
+    }
+    Ok(())
+}
+
+/// The shard of this run: `--shard I/N`, else the Slurm array task's, else none.
+pub fn shard_of(flag: Option<&str>) -> Result<Option<(Shard, &'static str)>> {
+    if let Some(s) = flag {
+        return Shard::parse(s)
+            .map(|s| Some((s, "--shard")))
+            .map_err(|e| usage(format!("--shard {s}: {e}")));
+    }
+    Shard::from_slurm_env(|k| std::env::var(k).ok())
+        .map(|s| s.map(|s| (s, "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT")))
+        .map_err(usage)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoting() {
+        assert_eq!(sh_quote("/a/b-c_d.json"), "/a/b-c_d.json");
+        assert_eq!(sh_quote("it's"), r"'it'\''s'");
+        assert_eq!(sh_quote(""), "''");
+        assert!(sbatch_safe("x", "/a b").is_err());
+        assert!(sbatch_safe("x", "/a%b").is_err());
+        assert!(sbatch_safe("x", "1-00:00:00").is_ok());
+    }
+
+    #[test]
+    fn job_ids() {
+        assert_eq!(parse_job_id("123\n").as_deref(), Some("123"));
+        assert_eq!(parse_job_id("123;cluster\n").as_deref(), Some("123"));
+        assert_eq!(parse_job_id("Submitted batch job 1"), None);
+        assert_eq!(parse_job_id(""), None);
+    }
+}
