@@ -35,3 +35,8 @@ sweep-quick:
 sweep-paper:
     cargo run --release -- sweep sweeps/paper-fig5.json
 
+# The paper's figures at full length into results/paper/ (Figs. 1(b)–4 and the return maps;
+# Fig. 5 from results/paper-fig5, run `just sweep-paper` first). About 2 minutes on 2 cores
+# after the build; results/paper/REPRODUCTION.md says what they reproduce.
+paper-figures:
+    cargo run --release -- plot paper --out results/paper

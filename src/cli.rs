@@ -36,6 +36,8 @@ pub enum Command {
     Merge(MergeArgs),
     /// Write (and with --submit, submit) a Slurm job array that runs a sweep as shards, and its merge.
     Slurm(SlurmArgs),
+    /// Figures of the paper, for any point or sweep: force, phase, lyapunov-history, dae, diagram, paper.
+    Plot(crate::plot_cmd::PlotArgs),
 }
 
 /// One parameter point; the constants default to the paper's.

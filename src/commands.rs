@@ -29,6 +29,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Diagram(a) => crate::sweep_cmd::diagram(a),
         Command::Merge(a) => crate::cluster_cmd::merge(a),
         Command::Slurm(a) => crate::cluster_cmd::slurm(a),
+        Command::Plot(a) => crate::plot_cmd::run(a),
     }
 }
 

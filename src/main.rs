@@ -5,6 +5,7 @@ mod cli;
 mod cluster_cmd;
 mod commands;
 mod output;
+mod plot_cmd;
 mod sweep_cmd;
 
 use std::process::ExitCode;
