@@ -52,6 +52,20 @@ pub struct PointArgs {
     /// Pull velocity V (m/s).
     #[arg(long, short = 'V')]
     pub velocity: f64,
+    #[command(flatten)]
+    pub constants: ConstArgs,
+}
+
+impl PointArgs {
+    pub fn params(&self) -> Result<peel_model::Params, peel_model::ModelError> {
+        self.constants
+            .params(self.inertia, self.mass, self.velocity)
+    }
+}
+
+/// The constants, defaulting to the paper's (shared by every command that takes a point).
+#[derive(Debug, Clone, Args)]
+pub struct ConstArgs {
     /// Elastic constant of the tape k (N/m).
     #[arg(long, default_value_t = 1000.0)]
     pub stiffness: f64,
@@ -63,12 +77,18 @@ pub struct PointArgs {
     pub distance: f64,
 }
 
-impl PointArgs {
-    pub fn params(&self) -> Result<peel_model::Params, peel_model::ModelError> {
+impl ConstArgs {
+    /// The validated parameters of a point with these constants.
+    pub fn params(
+        &self,
+        inertia: f64,
+        mass: f64,
+        velocity: f64,
+    ) -> Result<peel_model::Params, peel_model::ModelError> {
         peel_model::Params::with_constants(
-            self.inertia,
-            self.mass,
-            self.velocity,
+            inertia,
+            mass,
+            velocity,
             peel_model::Constants {
                 k: self.stiffness,
                 r: self.radius,

@@ -22,7 +22,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 use peel_lyapunov::{spectrum, Settings, Spectrum};
-use peel_model::{Constants, Params, TapeDae};
+use peel_model::{Params, TapeDae};
 use peel_solver::Config;
 use peel_sweep::figures::{
     self, dae_slope_plot, dae_step_plot, force_plot, history_plot, num, phase_plot, point_label,
@@ -32,7 +32,7 @@ use peel_sweep::figures::{
 use peel_sweep::{diagram, runner};
 use serde_json::json;
 
-use crate::cli::TolArgs;
+use crate::cli::{ConstArgs, TolArgs};
 use crate::UsageError;
 
 #[derive(Debug, Args)]
@@ -66,35 +66,6 @@ pub struct OutArgs {
     /// File stem: writes NAME.svg, NAME.png and NAME.json (default: the command's).
     #[arg(long)]
     pub name: Option<String>,
-}
-
-/// The constants, defaulting to the paper's.
-#[derive(Debug, Clone, Args)]
-pub struct ConstArgs {
-    /// Elastic constant of the tape k (N/m).
-    #[arg(long, default_value_t = 1000.0)]
-    pub stiffness: f64,
-    /// Roll radius R (m).
-    #[arg(long, default_value_t = 0.1)]
-    pub radius: f64,
-    /// Distance l from the roll axis to the motor (m).
-    #[arg(long, default_value_t = 1.0)]
-    pub distance: f64,
-}
-
-impl ConstArgs {
-    fn params(&self, inertia: f64, mass: f64, velocity: f64) -> Result<Params> {
-        Ok(Params::with_constants(
-            inertia,
-            mass,
-            velocity,
-            Constants {
-                k: self.stiffness,
-                r: self.radius,
-                l: self.distance,
-            },
-        )?)
-    }
 }
 
 /// A trajectory run for plotting.

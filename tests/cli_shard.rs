@@ -7,54 +7,15 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-const PEEL: &str = env!("CARGO_BIN_EXE_peel");
+mod common;
+use common::{cmd, lines_without_timing as lines, peel, stderr, write, PEEL};
 
 /// 18 points, 3 of them (V = 6) stable.
 const GRID: &str = r#"{"name": "grid", "axes": {
     "inertia": [1e-3, 1e-2, 0.1], "mass": [1e-3, 0.1], "velocity": [1, 3, 6]}}"#;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli-shard")
-        .join(name);
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn cmd(args: &[&str]) -> Command {
-    let mut c = Command::new(PEEL);
-    c.args(args)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT")
-        .stdin(Stdio::null());
-    c
-}
-
-fn peel(args: &[&str]) -> Output {
-    cmd(args).output().expect("run peel")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_string()
-}
-
-fn lines(path: &Path) -> Vec<String> {
-    fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-        .lines()
-        .map(|l| {
-            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
-            v["wall_s"] = serde_json::json!(0.0);
-            v.to_string()
-        })
-        .collect()
+    common::tmp_dir("cli-shard", name)
 }
 
 fn shard(def: &str, out: &Path, s: &str) -> Output {

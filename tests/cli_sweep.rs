@@ -8,57 +8,23 @@
 use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const PEEL: &str = env!("CARGO_BIN_EXE_peel");
+mod common;
+use common::{peel, stderr, stdout, write, PEEL};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli-sweep")
-        .join(name);
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn peel(args: &[&str]) -> Output {
-    Command::new(PEEL)
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .expect("run peel")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
+    common::tmp_dir("cli-sweep", name)
 }
 
 /// A sweep of stable points: the real classifier settles them quickly.
 const STABLE: &str = r#"{"name": "stable", "axes": {
     "inertia": [1e-3, 1e-2], "mass": [1e-2, 0.1], "velocity": [0.3, 6]}}"#;
 
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_string()
-}
-
 /// The lines of points.jsonl with `wall_s` zeroed.
 fn without_timing(dir: &Path) -> Vec<String> {
-    fs::read_to_string(dir.join("points.jsonl"))
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
-            v["wall_s"] = serde_json::json!(0.0);
-            v.to_string()
-        })
-        .collect()
+    common::lines_without_timing(&dir.join("points.jsonl"))
 }
 
 fn point_keys(dir: &Path) -> Vec<(f64, f64, f64)> {

@@ -5,25 +5,13 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
-const PEEL: &str = env!("CARGO_BIN_EXE_peel");
+mod common;
+use common::peel;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("figures")
-        .join(name);
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn peel(args: &[&str]) -> Output {
-    Command::new(PEEL)
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .expect("run peel")
+    common::tmp_dir("figures", name)
 }
 
 fn ok(o: &Output, what: &str) {
