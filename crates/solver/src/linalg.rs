@@ -4,10 +4,15 @@
 //! five times a whole hand-written 4×4 LU (`shared/notes/linear-algebra.md`, re-measured in
 //! `benches/step.rs`), so the per-step linear algebra is fixed-size code on the stack.
 
-/// `A = P L U` stored in place (Golub & Van Loan, Alg. 3.4.1).
+/// `A = P L U` stored in place (Golub & Van Loan, Alg. 3.4.1), with the reciprocals of
+/// U's diagonal: a Rodas4 step makes six (state) or more (tangents) solves with one
+/// factorisation, and in the back substitution each division sits on the dependent chain
+/// (a `perf annotate` put about half of `solve`'s samples right after its four `divsd`;
+/// BENCHMARKS.md). Multiplying by `1/u_kk`, computed once in `factor`, takes them off.
 #[derive(Debug, Clone, Copy)]
 pub struct Lu<const N: usize> {
     lu: [[f64; N]; N],
+    inv_diag: [f64; N],
     perm: [usize; N],
 }
 
@@ -15,6 +20,7 @@ impl<const N: usize> Lu<N> {
     pub const fn zeroed() -> Self {
         Lu {
             lu: [[0.0; N]; N],
+            inv_diag: [0.0; N],
             perm: [0; N],
         }
     }
@@ -44,6 +50,7 @@ impl<const N: usize> Lu<N> {
                 self.perm.swap(p, k);
             }
             let inv = 1.0 / self.lu[k][k];
+            self.inv_diag[k] = inv;
             for i in k + 1..N {
                 let l = self.lu[i][k] * inv;
                 self.lu[i][k] = l;
@@ -73,7 +80,7 @@ impl<const N: usize> Lu<N> {
             for j in i + 1..N {
                 s -= self.lu[i][j] * x[j];
             }
-            x[i] = s / self.lu[i][i];
+            x[i] = s * self.inv_diag[i];
         }
         *b = x;
     }
