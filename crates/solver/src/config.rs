@@ -41,6 +41,31 @@ impl Tol {
     }
 }
 
+/// The step-size controller after an accepted step (a rejected step always shrinks by
+/// `clamp(safety · err^(-1/4), fac_min, 1)`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Controller {
+    /// Hairer's RODAS controller (`rodas.f`; Hairer & Wanner II, Sect. IV.8, "predictive
+    /// controller" of Gustafsson 1994): the smaller of the standard proposal
+    /// `safety · err_n^(-1/4)` and the predictive one
+    /// `safety · (h_n / h_{n-1}) · (err_{n-1} / err_n²)^(1/4)`, with `err_{n-1} ≥ 1e-2`.
+    /// The default: on the catalogue and the tape model it takes 1.2–1.5× fewer steps than
+    /// [`Controller::Pi`] at equal tolerance (BENCHMARKS.md).
+    Predictive,
+    /// The PI controller `safety · err_n^(-β1) · err_{n-1}^(β2)` (Gustafsson 1991; Söderlind
+    /// 2002); `β1 = 0.7/4`, `β2 = 0.4/4` is the usual choice for an `O(h⁴)` estimate.
+    Pi { beta1: f64, beta2: f64 },
+}
+
+impl Controller {
+    /// The PI controller with `β1 = 0.7/4`, `β2 = 0.4/4`.
+    pub const PI: Controller = Controller::Pi {
+        beta1: 0.7 / 4.0,
+        beta2: 0.4 / 4.0,
+    };
+}
+
 /// Settings of the Rodas integrator.
 ///
 /// The local error of a step is measured in Hairer's scaled RMS norm
@@ -67,14 +92,13 @@ pub struct Config {
     pub h_max: f64,
     /// Most step attempts over the solver's life.
     pub max_steps: u64,
-    /// Step-size controller: `h_new = h · clamp(safety · err^(-β1) · err_prev^(β2), fac_min, fac_max)`.
+    /// Step-size limits of every controller: `h_new = h · clamp(fac, fac_min, fac_max)`, with
+    /// `fac` built around `safety · err^(-1/4)` (Rodas4's error estimate is `O(h⁴)`).
     pub safety: f64,
     pub fac_min: f64,
     pub fac_max: f64,
-    /// PI exponents (Gustafsson; Hairer & Wanner II Sect. IV.8 and Söderlind 2002). With the
-    /// embedded order 3 error estimate `err ~ h⁴`: `β1 = 0.7/4`, `β2 = 0.4/4`.
-    pub beta1: f64,
-    pub beta2: f64,
+    /// How the next step size follows from the accepted step's error.
+    pub controller: Controller,
     /// Take every step with this size and no error control (for convergence-order tests).
     pub fixed_step: Option<f64>,
 }
@@ -94,8 +118,7 @@ impl Default for Config {
             safety: 0.9,
             fac_min: 0.2,
             fac_max: 6.0,
-            beta1: 0.7 / 4.0,
-            beta2: 0.4 / 4.0,
+            controller: Controller::Predictive,
             fixed_step: None,
         }
     }

@@ -44,7 +44,7 @@ mod rodas;
 mod solver;
 mod stats;
 
-pub use config::{Config, Tol};
+pub use config::{Config, Controller, Tol};
 pub use error::SolverError;
 pub use problem::{OutOfDomain, Problem};
 pub use solver::{Rodas, StepOutcome};

@@ -2,7 +2,7 @@
 
 use crate::linalg::Lu;
 use crate::rodas::{ALPHA, B, C, GAMMA, H, ORDER, S};
-use crate::{Config, OutOfDomain, Problem, SolverError, Stats};
+use crate::{Config, Controller, OutOfDomain, Problem, SolverError, Stats};
 
 /// What a call to [`Rodas::step`] did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,7 +44,9 @@ pub struct Rodas<'a, P: Problem<N>, const N: usize> {
     jac_current: bool,
     /// Proposed next step size.
     h: f64,
+    /// The previous accepted step's error (clamped below) and size, for the controllers.
     err_prev: f64,
+    h_prev_acc: Option<f64>,
     stop: Option<f64>,
     stats: Stats,
     // Dense output of the last accepted step.
@@ -97,6 +99,7 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
             jac_current: false,
             h: 0.0,
             err_prev: 1.0,
+            h_prev_acc: None,
             stop: None,
             stats: Stats {
                 n_rhs: 1,
@@ -342,19 +345,11 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
                 Attempt::Done { err, y1, f1 } if fixed || err <= 1.0 => {
                     self.accept(h, y1, f1);
                     if !fixed {
-                        // PI controller (Gustafsson 1991; Hairer & Wanner II, Eq. (IV.8.?)).
-                        let err_c = err.max(1e-10);
-                        let mut fac = self.cfg.safety
-                            * err_c.powf(-self.cfg.beta1)
-                            * self.err_prev.powf(self.cfg.beta2);
-                        fac = fac.clamp(self.cfg.fac_min, self.cfg.fac_max);
-                        if reject_streak > 0 {
-                            fac = fac.min(1.0);
-                        }
+                        let fac = self.controller_factor(h, err);
+                        let fac = if reject_streak > 0 { fac.min(1.0) } else { fac };
                         let h_new = h * fac;
                         // After a step shortened to hit the stop time, keep the longer proposal.
                         self.h = if last { h_new.max(self.h) } else { h_new };
-                        self.err_prev = err_c;
                     }
                     return Ok(if last {
                         StepOutcome::ReachedStop
@@ -392,6 +387,38 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
                 }
             }
         }
+    }
+
+    /// `h_new / h` after an accepted step of size `h` with error `err` (and record them).
+    fn controller_factor(&mut self, h: f64, err: f64) -> f64 {
+        let c = &self.cfg;
+        let fac = match c.controller {
+            Controller::Pi { beta1, beta2 } => {
+                let err_c = err.max(1e-10);
+                let f = c.safety * err_c.powf(-beta1) * self.err_prev.powf(beta2);
+                self.err_prev = err_c;
+                f
+            }
+            Controller::Predictive => {
+                // rodas.f: the standard proposal, and after the first accepted step the
+                // predictive one of Gustafsson (Hairer & Wanner II, Sect. IV.8), whichever is
+                // smaller; err_{n-1} is floored at 1e-2 as there.
+                let err_c = err.max(1e-10);
+                let standard = c.safety * err_c.powf(-0.25);
+                let f = match self.h_prev_acc {
+                    Some(h_acc) => {
+                        let gus =
+                            c.safety * (h / h_acc) * (self.err_prev / (err_c * err_c)).powf(0.25);
+                        standard.min(gus.clamp(c.fac_min, c.fac_max))
+                    }
+                    None => standard,
+                };
+                self.err_prev = err.max(1e-2);
+                f
+            }
+        };
+        self.h_prev_acc = Some(h);
+        fac.clamp(c.fac_min, c.fac_max)
     }
 
     fn accept(&mut self, h: f64, y1: [f64; N], f1: [f64; N]) {
