@@ -31,9 +31,25 @@ struct Run {
     threads: usize,
     wall: f64,
     cpu: f64,
+    /// vCPU time the hypervisor gave to other guests while this run was waiting (`steal`).
+    steal: f64,
     load_before: String,
     load_after: String,
     points: Vec<PointResult>,
+}
+
+/// The machine's total `steal` time (s): time this guest's vCPUs wanted to run and the
+/// hypervisor ran another guest instead (`/proc/stat`, field 8 of the `cpu` line, in
+/// `USER_HZ` = 100 per second on Linux). On a shared VM it caps any speed-up.
+fn steal_s() -> f64 {
+    std::fs::read_to_string("/proc/stat")
+        .ok()
+        .and_then(|s| {
+            let line = s.lines().next()?.to_string();
+            line.split_whitespace().nth(8)?.parse::<f64>().ok()
+        })
+        .map(|ticks| ticks / 100.0)
+        .unwrap_or(f64::NAN)
 }
 
 fn loadavg() -> String {
@@ -65,11 +81,13 @@ fn run_once(def: &SweepDefinition, threads: usize, dir: &Path) -> Run {
     let mut opts = RunOptions::new(dir);
     opts.threads = threads;
     let load_before = loadavg();
+    let steal0 = steal_s();
     let cpu0 = ProcessTime::now();
     let t0 = Instant::now();
     runner::run(def, &opts, |_| {}).expect("the sweep runs");
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu0.elapsed().as_secs_f64();
+    let steal = steal_s() - steal0;
     let load_after = loadavg();
     let mut points =
         runner::read_points(&dir.join(runner::POINTS_FILE)).expect("points.jsonl reads back");
@@ -78,6 +96,7 @@ fn run_once(def: &SweepDefinition, threads: usize, dir: &Path) -> Run {
         threads,
         wall,
         cpu,
+        steal,
         load_before,
         load_after,
         points,
@@ -124,8 +143,8 @@ fn main() {
             let dir = base.join(format!("r{r}-t{threads}"));
             let run = run_once(&def, threads, &dir);
             eprintln!(
-                "repeat {r}, {threads} thread(s): {:.1} s wall, {:.1} s CPU (load {} -> {})",
-                run.wall, run.cpu, run.load_before, run.load_after
+                "repeat {r}, {threads} thread(s): {:.1} s wall, {:.1} s CPU, {:.1} s vCPU stolen (load {} -> {})",
+                run.wall, run.cpu, run.steal, run.load_before, run.load_after
             );
             let _ = std::fs::remove_dir_all(&dir);
             runs.push(run);
@@ -150,21 +169,22 @@ fn main() {
         def.name,
         def.len()
     );
-    println!("| threads | wall (s), runs in order | median wall (s) | median CPU (s) | CPU / wall | load before → after |");
-    println!("|---|---|---|---|---|---|");
+    println!("| threads | wall (s), runs in order | median wall (s) | median CPU (s) | CPU / wall | vCPU stolen (s), median | load before → after |");
+    println!("|---|---|---|---|---|---|---|");
     let mut med = BTreeMap::new();
     for threads in [1usize, 2] {
         let mine: Vec<&Run> = runs.iter().filter(|r| r.threads == threads).collect();
         let walls: Vec<f64> = mine.iter().map(|r| r.wall).collect();
         let cpus: Vec<f64> = mine.iter().map(|r| r.cpu).collect();
         let (mw, mc) = (median(walls.clone()), median(cpus));
+        let ms = median(mine.iter().map(|r| r.steal).collect());
         med.insert(threads, mw);
         let loads: Vec<String> = mine
             .iter()
             .map(|r| format!("{} → {}", r.load_before, r.load_after))
             .collect();
         println!(
-            "| {threads} | {} | {mw:.1} | {mc:.1} | {:.2} | {} |",
+            "| {threads} | {} | {mw:.1} | {mc:.1} | {:.2} | {ms:.1} | {} |",
             walls
                 .iter()
                 .map(|w| format!("{w:.1}"))
@@ -176,8 +196,20 @@ fn main() {
     }
     println!(
         "\nSpeed-up, 2 threads over 1 (ratio of median walls): **{:.2}×**; every run's sorted \
-         points.jsonl identical (timing aside).\n",
-        med[&1] / med[&2]
+         points.jsonl identical (timing aside). Work: the 2-thread runs' process CPU over the \
+         1-thread runs' = {:.3} (1 = no parallel overhead).\n",
+        med[&1] / med[&2],
+        median(
+            runs.iter()
+                .filter(|r| r.threads == 2)
+                .map(|r| r.cpu)
+                .collect()
+        ) / median(
+            runs.iter()
+                .filter(|r| r.threads == 1)
+                .map(|r| r.cpu)
+                .collect()
+        )
     );
     // The longest point bounds the two-thread makespan from below.
     let one: Vec<&Run> = runs.iter().filter(|r| r.threads == 1).collect();

@@ -722,13 +722,18 @@ where
             .map_err(|e| SweepError::io("write", &points_path, e))?;
     }
 
-    // 3. The pending points, on a dedicated pool.
-    let pending: Vec<&Params> = all
+    // 3. The pending points, on a dedicated pool, most expensive first: the workers take the
+    // next point as they come free (greedy list scheduling in LPT order, Graham 1969), so a
+    // long m = 1e-4 point does not start last and leave the other threads idle at the end.
+    // The order changes only when points finish, never what they are: the file is sorted.
+    let mut pending: Vec<&Params> = all
         .iter()
         .zip(&done)
         .filter(|(_, &d)| !d)
         .map(|(p, _)| p)
         .collect();
+    pending
+        .sort_by(|a, b| crate::shard::expected_cost(b).total_cmp(&crate::shard::expected_cost(a)));
     let computed = pending.len();
     let mut counts = ClassCounts::default();
     for r in &results {
@@ -767,8 +772,8 @@ where
     let settings = &def.classifier;
     pool.install(|| {
         pending
-            .par_iter()
-            .with_max_len(1)
+            .iter()
+            .par_bridge()
             .try_for_each(|&p| -> Result<(), SweepError> {
                 let r = run_point(p, settings, &classify_fn);
                 let line = to_line(&r).map_err(|e| {
