@@ -40,3 +40,8 @@ sweep-paper:
 # after the build; results/paper/REPRODUCTION.md says what they reproduce.
 paper-figures:
     cargo run --release -- plot paper --out results/paper
+
+# Peel against SciPy, numba/numbalsoda and diffsol (issue 6): venv + peer crate + all runs;
+# writes target/peers/results.json and the "Peers" section of BENCHMARKS.md. About 8 min.
+bench-peers:
+    bash bench/peers/run.sh
