@@ -26,6 +26,7 @@ lint:
 bench:
     cargo bench -p peel-solver --bench step
     cargo bench -p peel-lyapunov --bench lyapunov
+    cargo bench -p peel-sweep --bench sweep
 
 # The embedded quick sweep (README default).
 sweep-quick:

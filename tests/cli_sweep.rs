@@ -376,5 +376,5 @@ fn check_compares_with_known_answers() {
     // that is `peel check` itself, not this test).
     let known = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/known.json");
     let v: serde_json::Value = serde_json::from_str(&fs::read_to_string(known).unwrap()).unwrap();
-    assert_eq!(v.as_array().unwrap().len(), 4);
+    assert_eq!(v.as_array().unwrap().len(), 6);
 }
