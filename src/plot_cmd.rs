@@ -966,16 +966,7 @@ fn sweep_diagram(dir: &Path, out: &Path, stem: &str) -> Result<Option<usize>> {
     if points.is_empty() {
         return Ok(None);
     }
-    let name = runner::read_sweep_file(dir)
-        .ok()
-        .and_then(|sf| {
-            sf.definition
-                .get("name")
-                .and_then(|n| n.as_str())
-                .map(str::to_string)
-        })
-        .or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()))
-        .unwrap_or_else(|| "sweep".into());
+    let name = diagram::sweep_name(dir);
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let (svg, png) = (
         out.join(format!("{stem}.svg")),

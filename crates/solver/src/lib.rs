@@ -27,7 +27,8 @@
 //!
 //! ## Map
 //! - [`Problem`]: the problem trait (`rhs_inplace`, `jacobian_inplace`, domain errors).
-//! - [`Config`]: tolerances (per component), step limits, controller; [`Tol`].
+//! - [`Config`]: tolerances (per component), step limits, the step-size [`Controller`]
+//!   (Hairer's predictive controller of `rodas.f` by default, PI as an option); [`Tol`].
 //! - [`Rodas`]: the integrator: [`Rodas::step`], [`Rodas::integrate_to`],
 //!   [`Rodas::dense_output`]; [`Stats`] counts the work.
 //! - [`events`]: zero crossings of a function of the state, located on the dense output.

@@ -373,9 +373,9 @@ pub fn draw_dir(dir: &Path) -> Result<DiagramFiles, SweepError> {
     })
 }
 
-/// `"<name>: phase diagram (N points)"`.
-fn title_of(dir: &Path, points: &[PointResult]) -> String {
-    let name = read_sweep_file(dir)
+/// The sweep's name: the `name` of `DIR/sweep.json`, else the directory's name.
+pub fn sweep_name(dir: &Path) -> String {
+    read_sweep_file(dir)
         .ok()
         .and_then(|sf| {
             sf.definition
@@ -384,7 +384,12 @@ fn title_of(dir: &Path, points: &[PointResult]) -> String {
                 .map(str::to_string)
         })
         .or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()))
-        .unwrap_or_else(|| "sweep".into());
+        .unwrap_or_else(|| "sweep".into())
+}
+
+/// `"<name>: phase diagram (N points)"`.
+fn title_of(dir: &Path, points: &[PointResult]) -> String {
+    let name = sweep_name(dir);
     format!(
         "{name}: phase diagram in the I–m plane ({} points)",
         points.len()
