@@ -32,7 +32,7 @@ use peel_sweep::figures::{
 use peel_sweep::{diagram, runner};
 use serde_json::json;
 
-use crate::cli::{ConstArgs, TolArgs};
+use crate::cli::{ConstArgs, PointArgs, TolArgs};
 use crate::UsageError;
 
 #[derive(Debug, Args)]
@@ -138,14 +138,8 @@ pub struct PhaseArgs {
 
 #[derive(Debug, Args)]
 pub struct HistoryArgs {
-    #[arg(long, short = 'I')]
-    pub inertia: f64,
-    #[arg(long, short = 'm')]
-    pub mass: f64,
-    #[arg(long, short = 'V')]
-    pub velocity: f64,
     #[command(flatten)]
-    pub constants: ConstArgs,
+    pub point: PointArgs,
     /// Measured time (s) after the transients.
     #[arg(long, default_value_t = 1000.0)]
     pub t_end: f64,
@@ -652,7 +646,7 @@ fn history_from_csv(
 }
 
 fn history_cmd(a: HistoryArgs) -> Result<()> {
-    let params = a.constants.params(a.inertia, a.mass, a.velocity)?;
+    let params = a.point.params()?;
     let settings = Settings {
         k: a.k,
         transient: a.transient,

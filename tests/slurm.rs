@@ -26,7 +26,8 @@ use std::time::{Duration, Instant};
 
 use peel_sweep::{Shard, SweepDefinition};
 
-const PEEL: &str = env!("CARGO_BIN_EXE_peel");
+mod common;
+use common::PEEL;
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 /// Per point, for the fake classifier.
 const FAKE_MS: &str = "200";
@@ -152,15 +153,7 @@ fn peel(args: &[&str]) -> Output {
 
 /// The lines of `dir/points.jsonl` with `wall_s` zeroed.
 fn points(dir: &Path) -> Vec<String> {
-    fs::read_to_string(dir.join("points.jsonl"))
-        .unwrap_or_else(|e| panic!("{}/points.jsonl: {e}", dir.display()))
-        .lines()
-        .map(|l| {
-            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
-            v["wall_s"] = serde_json::json!(0.0);
-            v.to_string()
-        })
-        .collect()
+    common::lines_without_timing(&dir.join("points.jsonl"))
 }
 
 fn counts(dir: &Path) -> serde_json::Value {

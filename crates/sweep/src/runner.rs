@@ -314,7 +314,13 @@ pub struct SweepFile {
 
 /// Reads `sweep.json` of an output directory.
 pub fn read_sweep_file(dir: &Path) -> Result<SweepFile, SweepError> {
-    let path = dir.join(SWEEP_FILE);
+    read_json_file(dir.join(SWEEP_FILE))
+}
+
+/// A whole JSON file as `T`: a missing file is `Read`, bad JSON `Corrupt` with its line.
+pub(crate) fn read_json_file<T: serde::de::DeserializeOwned>(
+    path: PathBuf,
+) -> Result<T, SweepError> {
     let text = std::fs::read_to_string(&path).map_err(|source| SweepError::Read {
         path: path.clone(),
         source,

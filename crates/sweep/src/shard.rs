@@ -199,16 +199,7 @@ pub struct ShardFile {
 
 /// Reads `shard.<index>.json` of `dir`.
 pub fn read_shard_file(dir: &Path, index: usize) -> Result<ShardFile, SweepError> {
-    let path = dir.join(format!("shard.{index}.json"));
-    let text = std::fs::read_to_string(&path).map_err(|source| SweepError::Read {
-        path: path.clone(),
-        source,
-    })?;
-    serde_json::from_str(&text).map_err(|e| SweepError::Corrupt {
-        path,
-        line: e.line(),
-        message: e.to_string(),
-    })
+    crate::runner::read_json_file(dir.join(format!("shard.{index}.json")))
 }
 
 /// Checks `shard.<I>.json` against this run (same fingerprint, same `N`), or writes it.
