@@ -30,7 +30,7 @@
 pub mod qr;
 
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Config, Problem, Rodas, SolverError, Stats, StepOutcome};
+use peel_solver::{Config, JacobianDerivative, Problem, Rodas, SolverError, Stats, StepOutcome};
 use serde::{Deserialize, Serialize};
 
 /// Errors of this crate.
@@ -214,7 +214,7 @@ pub fn initial_tangents<const N: usize>(k: usize) -> Vec<[f64; N]> {
     cols
 }
 
-impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
+impl<'a, P: JacobianDerivative<N>, const N: usize> Tracker<'a, P, N> {
     /// Start from the solver's current state with `k` tangent columns; `block_len` is the
     /// duration of one block for the standard errors.
     pub fn new(
@@ -257,7 +257,9 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
             trace_at_block: 0.0,
         })
     }
+}
 
+impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
     pub fn solver(&self) -> &Rodas<'a, P, N> {
         &self.solver
     }
@@ -506,7 +508,7 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
 }
 
 /// A whole spectrum run from `(t0, y0)`: transient, tangent transient, measurement.
-pub fn spectrum<P: Problem<N>, const N: usize>(
+pub fn spectrum<P: JacobianDerivative<N>, const N: usize>(
     problem: &P,
     cfg: &Config,
     t0: f64,
@@ -590,7 +592,7 @@ pub struct Floquet {
 /// `g(y) = 0` in `direction`, then on over `crossings` further crossings, which fixes the
 /// period `T`. The monodromy matrix is then `Y(T)` from `Y(0) = I`, integrated with the
 /// tangent columns inside the error control, its eigenvalues the multipliers (faer).
-pub fn floquet<P: Problem<N>, G: Fn(&[f64; N]) -> f64 + Copy, const N: usize>(
+pub fn floquet<P: JacobianDerivative<N>, G: Fn(&[f64; N]) -> f64 + Copy, const N: usize>(
     problem: &P,
     cfg: &Config,
     t0: f64,

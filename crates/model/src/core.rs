@@ -123,9 +123,46 @@ pub(crate) fn seeded(y: &[f64; 4]) -> [Dual4; 4] {
     std::array::from_fn(|i| Dual4::from_re(y[i]).derivative(i))
 }
 
+/// `jac = j(y)` when `y` is in the domain and every entry is finite; otherwise `jac` is left
+/// untouched, so a rejected step never leaves a NaN behind. The ODE and the DAE share this
+/// around their own hand-derived Jacobians.
+#[inline]
+pub(crate) fn write_jacobian(
+    y: &[f64; 4],
+    j: impl FnOnce(&[f64; 4]) -> [[f64; 4]; 4],
+    jac: &mut [[f64; 4]; 4],
+) -> Result<(), OutOfDomain> {
+    check_state(y)?;
+    let out = j(y);
+    if out.iter().all(all_finite) {
+        *jac = out;
+        Ok(())
+    } else {
+        Err(OutOfDomain)
+    }
+}
+
+/// `dj[k][i][j] = ∂J_ij/∂y_k` from the generic Jacobian `j` evaluated on [`seeded`] duals,
+/// with [`write_jacobian`]'s contract.
+pub(crate) fn write_jacobian_derivative(
+    y: &[f64; 4],
+    j: impl FnOnce(&[Dual4; 4]) -> [[Dual4; 4]; 4],
+    dj: &mut [[[f64; 4]; 4]; 4],
+) -> Result<(), OutOfDomain> {
+    check_state(y)?;
+    let out = j(&seeded(y));
+    let mut tmp = [[[0.0; 4]; 4]; 4];
+    if unpack_derivative(&out, &mut tmp) {
+        *dj = tmp;
+        Ok(())
+    } else {
+        Err(OutOfDomain)
+    }
+}
+
 /// Unpacks a Jacobian evaluated on [`seeded`] duals into `dj[k][i][j] = ∂J_ij/∂y_k`.
 /// Returns `false` if any entry is not finite.
-pub(crate) fn unpack_derivative(jac: &[[Dual4; 4]; 4], dj: &mut [[[f64; 4]; 4]; 4]) -> bool {
+fn unpack_derivative(jac: &[[Dual4; 4]; 4], dj: &mut [[[f64; 4]; 4]; 4]) -> bool {
     let mut finite = true;
     for i in 0..4 {
         for j in 0..4 {

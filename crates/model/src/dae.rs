@@ -1,8 +1,8 @@
 //! The singular (`m → 0`) model of De & Ananthakrishna (2004) as an index-1 DAE.
 
-use crate::core::{all_finite, check_state, seeded, unpack_derivative, Core, Dual4};
+use crate::core::{all_finite, check_state, write_jacobian, write_jacobian_derivative, Core};
 use crate::{Geometry, ModelError, Observables, Params, PeelForce, Scalar};
-use peel_solver::{OutOfDomain, Problem};
+use peel_solver::{JacobianDerivative, OutOfDomain, Problem};
 
 /// The earlier, singular model: the tape's kinetic energy is dropped, so Eq. (3)'s left side
 /// `m ü` vanishes and what was the equation of motion for `v` becomes the algebraic
@@ -127,34 +127,7 @@ impl Problem<4> for TapeDae {
 
     #[inline]
     fn jacobian_inplace(&self, y: &[f64; 4], jac: &mut [[f64; 4]; 4]) -> Result<(), OutOfDomain> {
-        check_state(y)?;
-        let out = self.jacobian_generic(y);
-        if out.iter().all(all_finite) {
-            *jac = out;
-            Ok(())
-        } else {
-            Err(OutOfDomain)
-        }
-    }
-
-    fn jacobian_derivative_inplace(
-        &self,
-        y: &[f64; 4],
-        dj: &mut [[[f64; 4]; 4]; 4],
-    ) -> Result<(), OutOfDomain> {
-        check_state(y)?;
-        let out = self.jacobian_generic::<Dual4>(&seeded(y));
-        let mut tmp = [[[0.0; 4]; 4]; 4];
-        if unpack_derivative(&out, &mut tmp) {
-            *dj = tmp;
-            Ok(())
-        } else {
-            Err(OutOfDomain)
-        }
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
+        write_jacobian(y, |y| self.jacobian_generic(y), jac)
     }
 
     /// `diag(1, 1, 1, 0)`: the last equation is the algebraic constraint.
@@ -164,5 +137,15 @@ impl Problem<4> for TapeDae {
             m[i][i] = 1.0;
         }
         Some(m)
+    }
+}
+
+impl JacobianDerivative<4> for TapeDae {
+    fn jacobian_derivative_inplace(
+        &self,
+        y: &[f64; 4],
+        dj: &mut [[[f64; 4]; 4]; 4],
+    ) -> Result<(), OutOfDomain> {
+        write_jacobian_derivative(y, |y| self.jacobian_generic(y), dj)
     }
 }

@@ -50,8 +50,8 @@
 //! - [`PeelForce`]: `f(·, V)` with the `V`-only terms precomputed; [`peel_force`],
 //!   [`peel_force_dv`], [`peel_force_dv2`] for one-off evaluation.
 //! - [`Geometry`], [`geometry`]: `L` and `θ` at a contact angle.
-//! - [`TapeModel`]: the ODE (4)–(6), (8) as a [`peel_solver::Problem<4>`], with exact
-//!   Jacobian and Jacobian derivative, its fixed point and [`Stability`], and [`Observables`].
+//! - [`TapeModel`]: the ODE (4)–(6), (8) as a [`peel_solver::Problem<4>`] with exact
+//!   Jacobian, and its Jacobian derivative ([`peel_solver::JacobianDerivative<4>`]), its fixed point and [`Stability`], and [`Observables`].
 //! - [`TapeDae`]: the singular `m → 0` model of the 2004 paper, as an index-1 DAE with mass
 //!   matrix `diag(1,1,1,0)`.
 //! - [`ALPHA`], [`OMEGA`], [`U`], [`V`]: indices into the state vector.
@@ -80,7 +80,7 @@ pub use force::{peel_force, peel_force_dv, peel_force_dv2, PeelForce};
 pub use geometry::{geometry, Geometry};
 pub use ode::TapeModel;
 pub use params::{Constants, Params};
-pub use peel_solver::{OutOfDomain, Problem};
+pub use peel_solver::{JacobianDerivative, OutOfDomain, Problem};
 pub use stability::{unstable_window, Eigenvalue, Stability};
 
 /// The scalars the generic code runs on: `f64` for the fast path and `num-dual`'s vector

@@ -1,9 +1,9 @@
 //! The ODE of the 2005 paper, Eqs. (4)–(6) and (8).
 
-use crate::core::{all_finite, check_state, seeded, unpack_derivative, Core, Dual4};
+use crate::core::{all_finite, check_state, write_jacobian, write_jacobian_derivative, Core};
 use crate::stability::{stability_of, Stability};
 use crate::{Geometry, ModelError, Observables, Params, PeelForce, Scalar};
-use peel_solver::{OutOfDomain, Problem};
+use peel_solver::{JacobianDerivative, OutOfDomain, Problem};
 
 /// The tape model as an ODE in `x = (α, ω, u, v)`, for one parameter point.
 ///
@@ -73,6 +73,16 @@ impl TapeModel {
     /// `L` and `θ` at contact angle `alpha`.
     pub fn geometry(&self, alpha: f64) -> Geometry {
         self.core.geometry(alpha)
+    }
+
+    /// The derivative of the Jacobian, `dj[k][i][j] = ∂J_ij/∂y_k` (the [`JacobianDerivative`]
+    /// method, here also callable without that trait in scope).
+    pub fn jacobian_derivative_inplace(
+        &self,
+        y: &[f64; 4],
+        dj: &mut [[[f64; 4]; 4]; 4],
+    ) -> Result<(), OutOfDomain> {
+        write_jacobian_derivative(y, |y| self.jacobian_generic(y), dj)
     }
 
     /// The hand-derived Jacobian of (4)–(6), (8), over any dual scalar: at `f64` it is the fast
@@ -164,14 +174,7 @@ impl Problem<4> for TapeModel {
 
     #[inline]
     fn jacobian_inplace(&self, y: &[f64; 4], jac: &mut [[f64; 4]; 4]) -> Result<(), OutOfDomain> {
-        check_state(y)?;
-        let out = self.jacobian_generic(y);
-        if out.iter().all(all_finite) {
-            *jac = out;
-            Ok(())
-        } else {
-            Err(OutOfDomain)
-        }
+        write_jacobian(y, |y| self.jacobian_generic(y), jac)
     }
 
     /// Only `∂v̇/∂v` is on the diagonal (`∂α̇/∂α = ∂ω̇/∂ω = ∂u̇/∂u = 0`), so the trace costs
@@ -195,31 +198,22 @@ impl Problem<4> for TapeModel {
             Err(OutOfDomain)
         }
     }
+}
 
+impl JacobianDerivative<4> for TapeModel {
     fn jacobian_derivative_inplace(
         &self,
         y: &[f64; 4],
         dj: &mut [[[f64; 4]; 4]; 4],
     ) -> Result<(), OutOfDomain> {
-        check_state(y)?;
-        let out = self.jacobian_generic::<Dual4>(&seeded(y));
-        let mut tmp = [[[0.0; 4]; 4]; 4];
-        if unpack_derivative(&out, &mut tmp) {
-            *dj = tmp;
-            Ok(())
-        } else {
-            Err(OutOfDomain)
-        }
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
+        TapeModel::jacobian_derivative_inplace(self, y, dj)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::{seeded, Dual4};
 
     #[test]
     fn dual_jacobian_real_part_is_the_f64_jacobian() {

@@ -4,7 +4,7 @@
 mod common;
 
 use common::{fd4, log_uniform, typical, REL_STEP};
-use peel_model::{Params, PeelForce, Problem, TapeDae, TapeModel};
+use peel_model::{JacobianDerivative, Params, PeelForce, Problem, TapeDae, TapeModel};
 use proptest::prelude::*;
 
 const TOL: f64 = 1e-6;
@@ -78,8 +78,7 @@ fn check_jacobian<P: Problem<4>>(p: &P, y: &[f64; 4]) -> Result<(), TestCaseErro
 
 /// The same for `dj[k][i][j] = ∂J_ij/∂y_k` against FD of the Jacobian along `y_k`, with
 /// `scale_kij = (max_k' |dj[k'][i][j]| s_k' + |J_ij|)/s_k`.
-fn check_derivative<P: Problem<4>>(p: &P, y: &[f64; 4]) -> Result<(), TestCaseError> {
-    prop_assert!(p.has_jacobian_derivative());
+fn check_derivative<P: JacobianDerivative<4>>(p: &P, y: &[f64; 4]) -> Result<(), TestCaseError> {
     let s = typical(y);
     let j = jac(p, y);
     let mut dj = [[[0.0; 4]; 4]; 4];

@@ -4,8 +4,8 @@ mod common;
 
 use common::fd4;
 use peel_model::{
-    geometry, peel_force, peel_force_dv, Constants, ModelError, OutOfDomain, Params, Problem,
-    TapeDae, TapeModel,
+    geometry, peel_force, peel_force_dv, Constants, JacobianDerivative, ModelError, OutOfDomain,
+    Params, Problem, TapeDae, TapeModel,
 };
 
 fn model(i: f64, m: f64, vv: f64) -> TapeModel {
@@ -143,7 +143,7 @@ fn outside_the_domain_is_an_error_never_a_nan() {
             bad.push(y);
         }
     }
-    fn check<P: Problem<4>>(p: &P, y: &[f64; 4]) {
+    fn check<P: JacobianDerivative<4>>(p: &P, y: &[f64; 4]) {
         let mut dy = [1.0; 4];
         let mut jac = [[1.0; 4]; 4];
         let mut dj = [[[1.0; 4]; 4]; 4];

@@ -17,8 +17,6 @@ pub enum SolverError {
     InvalidInitialState { index: usize, value: f64 },
     #[error("invalid time: {reason}")]
     InvalidTime { reason: String },
-    #[error("tangent integration needs the derivative of the Jacobian, which this problem does not provide")]
-    NoJacobianDerivative,
     #[error("{requested} tangent columns requested, the problem has dimension {dim}")]
     TooManyTangents { requested: usize, dim: usize },
 }

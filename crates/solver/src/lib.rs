@@ -21,12 +21,13 @@
 //! ```
 //!
 //! so the augmented step still needs only the `N × N` LU. The coupling block uses the
-//! Jacobian's derivative ([`Problem::jacobian_derivative_inplace`]); the tangent columns can be
+//! Jacobian's derivative ([`JacobianDerivative`]); the tangent columns can be
 //! put inside the error control ([`Config::tangent_error_control`]), which keeps fast unstable
 //! tangent directions from being damped by the method where `|hλ| ≫ 1`.
 //!
 //! ## Map
-//! - [`Problem`]: the problem trait (`rhs_inplace`, `jacobian_inplace`, domain errors).
+//! - [`Problem`]: the problem trait (`rhs_inplace`, `jacobian_inplace`, domain errors);
+//!   [`JacobianDerivative`] adds the Jacobian's derivative that tangent integration needs.
 //! - [`Config`]: tolerances (per component), step limits, the step-size [`Controller`]
 //!   (Hairer's predictive controller of `rodas.f` by default, PI as an option); [`Tol`].
 //! - [`Rodas`]: the integrator: [`Rodas::step`], [`Rodas::integrate_to`],
@@ -47,6 +48,6 @@ mod stats;
 
 pub use config::{Config, Controller, Tol};
 pub use error::SolverError;
-pub use problem::{OutOfDomain, Problem};
+pub use problem::{JacobianDerivative, OutOfDomain, Problem};
 pub use solver::{Rodas, StepOutcome};
 pub use stats::Stats;

@@ -25,18 +25,6 @@ pub trait Problem<const N: usize> {
     /// The exact Jacobian `∂f/∂y` at `y`.
     fn jacobian_inplace(&self, y: &[f64; N], jac: &mut [[f64; N]; N]) -> Result<(), OutOfDomain>;
 
-    /// The derivative of the Jacobian, `dj[k][i][j] = ∂²f_i/∂y_j∂y_k`. Needed only to integrate
-    /// tangent vectors with a Rosenbrock method: the Jacobian of the variational system
-    /// `(y, Y) ↦ (f(y), J(y) Y)` has the block `∂(J(y) Y)/∂y`, and Rosenbrock methods keep their
-    /// order only with the exact Jacobian (Hairer & Wanner II, Sect. IV.7).
-    fn jacobian_derivative_inplace(
-        &self,
-        _y: &[f64; N],
-        _dj: &mut [[[f64; N]; N]; N],
-    ) -> Result<(), OutOfDomain> {
-        unimplemented!("this problem does not provide the derivative of its Jacobian")
-    }
-
     /// `trace(∂f/∂y)`: the local rate of phase-space volume change, whose time average equals
     /// the sum of all Lyapunov exponents (Liouville). Override when cheaper than the Jacobian.
     fn jacobian_trace(&self, y: &[f64; N]) -> Result<f64, OutOfDomain> {
@@ -45,14 +33,24 @@ pub trait Problem<const N: usize> {
         Ok((0..N).map(|i| j[i][i]).sum())
     }
 
-    /// Whether [`Problem::jacobian_derivative_inplace`] is implemented.
-    fn has_jacobian_derivative(&self) -> bool {
-        false
-    }
-
     /// A constant mass matrix `M` (`None`: the identity). A singular `M` makes the problem a
     /// DAE of index 1, which Rodas integrates (Hairer & Wanner II, Sect. VI.4).
     fn mass_matrix(&self) -> Option<[[f64; N]; N]> {
         None
     }
+}
+
+/// A [`Problem`] that also provides the derivative of its Jacobian, which integrating tangent
+/// vectors with a Rosenbrock method needs: the Jacobian of the variational system
+/// `(y, Y) ↦ (f(y), J(y) Y)` has the block `∂(J(y) Y)/∂y`, and Rosenbrock methods keep their
+/// order only with the exact Jacobian (Hairer & Wanner II, Sect. IV.7). A separate trait, so
+/// that asking for tangents of a problem without it is a compile error
+/// ([`crate::Rodas::set_tangents`]).
+pub trait JacobianDerivative<const N: usize>: Problem<N> {
+    /// `dj[k][i][j] = ∂²f_i/∂y_j∂y_k`.
+    fn jacobian_derivative_inplace(
+        &self,
+        y: &[f64; N],
+        dj: &mut [[[f64; N]; N]; N],
+    ) -> Result<(), OutOfDomain>;
 }

@@ -1,7 +1,7 @@
 //! A catalogue of standard test problems, shared by the tests and the benches.
 //!
 //! Every problem implements [`Problem`] with its exact Jacobian and the exact derivative of the
-//! Jacobian (`has_jacobian_derivative() == true`), so each one can also drive the tangent
+//! Jacobian ([`JacobianDerivative`]), so each one can also drive the tangent
 //! (variational) integration used for Lyapunov exponents. Each problem carries its standard
 //! initial value (`Y0` / `initial()`), its standard time span, and, where one exists, a reference
 //! solution (published, or closed form through `exact`).
@@ -16,7 +16,7 @@
 //! The linear problems (`LinearStiff`, `DampedRotation`, `LinearDae`) are built here so that
 //! their solutions are known in closed form.
 
-use crate::problem::{OutOfDomain, Problem};
+use crate::problem::{JacobianDerivative, OutOfDomain, Problem};
 
 /// `Err(OutOfDomain)` unless every component of `v` is finite.
 fn finite<const N: usize>(v: &[f64; N]) -> Result<(), OutOfDomain> {
@@ -123,7 +123,9 @@ impl Problem<3> for Robertson {
         ];
         Ok(())
     }
+}
 
+impl JacobianDerivative<3> for Robertson {
     fn jacobian_derivative_inplace(
         &self,
         _y: &[f64; 3],
@@ -140,10 +142,6 @@ impl Problem<3> for Robertson {
         dj[2][0][1] = k3;
         dj[2][1][1] = -k3;
         Ok(())
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
     }
 }
 
@@ -224,6 +222,12 @@ impl Problem<2> for VanDerPol {
         Ok(())
     }
 
+    fn jacobian_trace(&self, y: &[f64; 2]) -> Result<f64, OutOfDomain> {
+        Ok((1.0 - y[0] * y[0]) / self.eps)
+    }
+}
+
+impl JacobianDerivative<2> for VanDerPol {
     fn jacobian_derivative_inplace(
         &self,
         y: &[f64; 2],
@@ -235,14 +239,6 @@ impl Problem<2> for VanDerPol {
         dj[0][1][1] = -2.0 * y[0] / e;
         dj[1][1][0] = -2.0 * y[0] / e;
         Ok(())
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
-    }
-
-    fn jacobian_trace(&self, y: &[f64; 2]) -> Result<f64, OutOfDomain> {
-        Ok((1.0 - y[0] * y[0]) / self.eps)
     }
 }
 
@@ -308,6 +304,12 @@ impl Problem<2> for VanDerPolMu {
         Ok(())
     }
 
+    fn jacobian_trace(&self, y: &[f64; 2]) -> Result<f64, OutOfDomain> {
+        Ok(self.mu * (1.0 - y[0] * y[0]))
+    }
+}
+
+impl JacobianDerivative<2> for VanDerPolMu {
     fn jacobian_derivative_inplace(
         &self,
         y: &[f64; 2],
@@ -319,14 +321,6 @@ impl Problem<2> for VanDerPolMu {
         dj[0][1][1] = -2.0 * mu * y[0];
         dj[1][1][0] = -2.0 * mu * y[0];
         Ok(())
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
-    }
-
-    fn jacobian_trace(&self, y: &[f64; 2]) -> Result<f64, OutOfDomain> {
-        Ok(self.mu * (1.0 - y[0] * y[0]))
     }
 }
 
@@ -423,7 +417,9 @@ impl Problem<8> for Hires {
         jac[7][7] = -280.0 * y[5];
         Ok(())
     }
+}
 
+impl JacobianDerivative<8> for Hires {
     fn jacobian_derivative_inplace(
         &self,
         _y: &[f64; 8],
@@ -436,10 +432,6 @@ impl Problem<8> for Hires {
             dj[5][row][7] = s; // ∂/∂y6 of ∂f/∂y8
         }
         Ok(())
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
     }
 }
 
@@ -553,7 +545,9 @@ impl Problem<4> for LinearStiff {
         *jac = self.a;
         Ok(())
     }
+}
 
+impl JacobianDerivative<4> for LinearStiff {
     fn jacobian_derivative_inplace(
         &self,
         _y: &[f64; 4],
@@ -561,10 +555,6 @@ impl Problem<4> for LinearStiff {
     ) -> Result<(), OutOfDomain> {
         *dj = [[[0.0; 4]; 4]; 4];
         Ok(())
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
     }
 }
 
@@ -643,7 +633,9 @@ impl Problem<2> for DampedRotation {
         *jac = self.matrix();
         Ok(())
     }
+}
 
+impl JacobianDerivative<2> for DampedRotation {
     fn jacobian_derivative_inplace(
         &self,
         _y: &[f64; 2],
@@ -651,10 +643,6 @@ impl Problem<2> for DampedRotation {
     ) -> Result<(), OutOfDomain> {
         *dj = [[[0.0; 2]; 2]; 2];
         Ok(())
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
     }
 }
 
@@ -722,6 +710,12 @@ impl Problem<3> for LinearDae {
         Ok(())
     }
 
+    fn mass_matrix(&self) -> Option<[[f64; 3]; 3]> {
+        Some(Self::M)
+    }
+}
+
+impl JacobianDerivative<3> for LinearDae {
     fn jacobian_derivative_inplace(
         &self,
         _y: &[f64; 3],
@@ -729,14 +723,6 @@ impl Problem<3> for LinearDae {
     ) -> Result<(), OutOfDomain> {
         *dj = [[[0.0; 3]; 3]; 3];
         Ok(())
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
-    }
-
-    fn mass_matrix(&self) -> Option<[[f64; 3]; 3]> {
-        Some(Self::M)
     }
 }
 
@@ -808,6 +794,12 @@ impl Problem<3> for Lorenz {
         Ok(())
     }
 
+    fn jacobian_trace(&self, _y: &[f64; 3]) -> Result<f64, OutOfDomain> {
+        Ok(-(self.sigma + 1.0 + self.beta))
+    }
+}
+
+impl JacobianDerivative<3> for Lorenz {
     fn jacobian_derivative_inplace(
         &self,
         _y: &[f64; 3],
@@ -819,14 +811,6 @@ impl Problem<3> for Lorenz {
         dj[1][2][0] = 1.0; // ∂/∂y2 of ∂f3/∂y1 = y2
         dj[2][1][0] = -1.0; // ∂/∂y3 of ∂f2/∂y1 = ρ - y3
         Ok(())
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
-    }
-
-    fn jacobian_trace(&self, _y: &[f64; 3]) -> Result<f64, OutOfDomain> {
-        Ok(-(self.sigma + 1.0 + self.beta))
     }
 }
 
@@ -892,6 +876,12 @@ impl Problem<3> for Rossler {
         Ok(())
     }
 
+    fn jacobian_trace(&self, y: &[f64; 3]) -> Result<f64, OutOfDomain> {
+        Ok(self.a + y[0] - self.c)
+    }
+}
+
+impl JacobianDerivative<3> for Rossler {
     fn jacobian_derivative_inplace(
         &self,
         _y: &[f64; 3],
@@ -901,14 +891,6 @@ impl Problem<3> for Rossler {
         dj[0][2][2] = 1.0; // ∂/∂y1 of ∂f3/∂y3 = y1 - c
         dj[2][2][0] = 1.0; // ∂/∂y3 of ∂f3/∂y1 = y3
         Ok(())
-    }
-
-    fn has_jacobian_derivative(&self) -> bool {
-        true
-    }
-
-    fn jacobian_trace(&self, y: &[f64; 3]) -> Result<f64, OutOfDomain> {
-        Ok(self.a + y[0] - self.c)
     }
 }
 
@@ -935,16 +917,12 @@ mod tests {
     /// Checks the Jacobian and its derivative against central finite differences of the right
     /// side and of the Jacobian at `y`. `scale` is the typical size of a component (the smallest
     /// step used); the comparison floor of each row is its largest entry.
-    fn check_derivatives<P: Problem<N>, const N: usize>(
+    fn check_derivatives<P: JacobianDerivative<N>, const N: usize>(
         name: &str,
         p: &P,
         y: &[f64; N],
         scale: f64,
     ) {
-        assert!(
-            p.has_jacobian_derivative(),
-            "{name}: has_jacobian_derivative"
-        );
         let mut jac = [[f64::NAN; N]; N];
         p.jacobian_inplace(y, &mut jac).unwrap();
         let mut dj = [[[f64::NAN; N]; N]; N];
@@ -1080,6 +1058,8 @@ mod tests {
             *jac = [[y[1], y[0]], [0.0, 1.0]];
             Ok(())
         }
+    }
+    impl JacobianDerivative<2> for WrongDerivative {
         fn jacobian_derivative_inplace(
             &self,
             _y: &[f64; 2],
@@ -1089,9 +1069,6 @@ mod tests {
             dj[0][0][1] = 1.0;
             dj[1][0][0] = -1.0; // should be +1
             Ok(())
-        }
-        fn has_jacobian_derivative(&self) -> bool {
-            true
         }
     }
 

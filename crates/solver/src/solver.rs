@@ -2,7 +2,7 @@
 
 use crate::linalg::Lu;
 use crate::rodas::{ALPHA, B, C, GAMMA, H, ORDER, S};
-use crate::{Config, Controller, OutOfDomain, Problem, SolverError, Stats};
+use crate::{Config, Controller, JacobianDerivative, OutOfDomain, Problem, SolverError, Stats};
 
 /// What a call to [`Rodas::step`] did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -13,9 +13,14 @@ pub enum StepOutcome {
     ReachedStop,
 }
 
+/// `<P as JacobianDerivative<N>>::jacobian_derivative_inplace`, kept by [`Rodas::set_tangents`]
+/// so that the step loop needs only `P: Problem<N>`.
+type DerivativeFn<P, const N: usize> =
+    fn(&P, &[f64; N], &mut [[[f64; N]; N]; N]) -> Result<(), OutOfDomain>;
+
 /// Tangent columns integrated with the state: `M Y' = J(y) Y` (the variational equation).
-#[derive(Debug, Clone)]
-struct Tangents<const N: usize> {
+struct Tangents<P, const N: usize> {
+    derivative: DerivativeFn<P, N>,
     k: usize,
     /// Columns `Y[c]`, each an `N`-vector.
     y: [[f64; N]; N],
@@ -57,7 +62,7 @@ pub struct Rodas<'a, P: Problem<N>, const N: usize> {
     // Workspace.
     k: [[f64; N]; S],
     lu: Lu<N>,
-    tan: Option<Box<Tangents<N>>>,
+    tan: Option<Box<Tangents<P, N>>>,
 }
 
 impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
@@ -119,29 +124,6 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
             (None, None) => s.starting_step()?,
         };
         Ok(s)
-    }
-
-    /// Attach `cols.len()` tangent columns `Y(t0) = cols`, integrated with the state from now on.
-    pub fn set_tangents(&mut self, cols: &[[f64; N]]) -> Result<(), SolverError> {
-        if !self.problem.has_jacobian_derivative() {
-            return Err(SolverError::NoJacobianDerivative);
-        }
-        if cols.is_empty() || cols.len() > N {
-            return Err(SolverError::TooManyTangents {
-                requested: cols.len(),
-                dim: N,
-            });
-        }
-        let mut t = Box::new(Tangents {
-            k: cols.len(),
-            y: [[0.0; N]; N],
-            stages: [[[0.0; N]; N]; S],
-            g: [[[0.0; N]; N]; N],
-            dj: [[[0.0; N]; N]; N],
-        });
-        t.y[..cols.len()].copy_from_slice(cols);
-        self.tan = Some(t);
-        Ok(())
     }
 
     /// The tangent columns (empty without tangents).
@@ -303,12 +285,12 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
                 })?;
             if let Some(tan) = self.tan.as_deref_mut() {
                 self.stats.n_jac_derivative += 1;
-                self.problem
-                    .jacobian_derivative_inplace(&self.y, &mut tan.dj)
-                    .map_err(|OutOfDomain| SolverError::OutOfDomain {
+                (tan.derivative)(self.problem, &self.y, &mut tan.dj).map_err(|OutOfDomain| {
+                    SolverError::OutOfDomain {
                         t: self.t,
                         y: self.y.to_vec(),
-                    })?;
+                    }
+                })?;
                 for m in 0..N {
                     for c in 0..tan.k {
                         tan.g[m][c] = mat_vec(&tan.dj[m], &tan.y[c]);
@@ -588,6 +570,29 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
     }
 }
 
+impl<P: JacobianDerivative<N>, const N: usize> Rodas<'_, P, N> {
+    /// Attach `cols.len()` tangent columns `Y(t0) = cols`, integrated with the state from now on.
+    pub fn set_tangents(&mut self, cols: &[[f64; N]]) -> Result<(), SolverError> {
+        if cols.is_empty() || cols.len() > N {
+            return Err(SolverError::TooManyTangents {
+                requested: cols.len(),
+                dim: N,
+            });
+        }
+        let mut t = Box::new(Tangents {
+            derivative: <P as JacobianDerivative<N>>::jacobian_derivative_inplace,
+            k: cols.len(),
+            y: [[0.0; N]; N],
+            stages: [[[0.0; N]; N]; S],
+            g: [[[0.0; N]; N]; N],
+            dj: [[[0.0; N]; N]; N],
+        });
+        t.y[..cols.len()].copy_from_slice(cols);
+        self.tan = Some(t);
+        Ok(())
+    }
+}
+
 impl<P: Problem<N>, const N: usize> std::fmt::Debug for Rodas<'_, P, N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Rodas")
@@ -661,6 +666,8 @@ mod tests {
             *j = [[-1.0, 2.0], [-2.0, -1.0]];
             Ok(())
         }
+    }
+    impl JacobianDerivative<2> for Spiral {
         fn jacobian_derivative_inplace(
             &self,
             _y: &[f64; 2],
@@ -668,9 +675,6 @@ mod tests {
         ) -> Result<(), OutOfDomain> {
             *dj = [[[0.0; 2]; 2]; 2];
             Ok(())
-        }
-        fn has_jacobian_derivative(&self) -> bool {
-            true
         }
     }
     fn spiral_exact(t: f64, y0: [f64; 2]) -> [f64; 2] {

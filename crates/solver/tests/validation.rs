@@ -17,7 +17,7 @@
 use peel_solver::problems::{
     DampedRotation, Hires, LinearDae, LinearStiff, Lorenz, Robertson, VanDerPol, VanDerPolMu,
 };
-use peel_solver::{Config, Controller, Problem, Rodas, Stats, StepOutcome};
+use peel_solver::{Config, Controller, JacobianDerivative, Problem, Rodas, Stats, StepOutcome};
 
 /// Relative error `|a - b| / |b|`, per component.
 fn rel_err<const N: usize>(y: &[f64; N], reference: &[f64; N]) -> [f64; N] {
@@ -579,7 +579,12 @@ fn linear_dae_matches_exact_solution() {
 /// relative to the largest entry.
 #[test]
 fn tangents_equal_the_flow_derivative() {
-    fn check<P: Problem<N>, const N: usize>(name: &str, p: &P, y0: [f64; N], t_end: f64) {
+    fn check<P: JacobianDerivative<N>, const N: usize>(
+        name: &str,
+        p: &P,
+        y0: [f64; N],
+        t_end: f64,
+    ) {
         let tight = || Config::default().with_rtol(1e-12).with_atol(1e-12);
         let mut s = Rodas::new(p, tight().with_tangent_tol(1e-12, 1e-12), 0.0, y0).unwrap();
         let mut eye = [[0.0; N]; N];
