@@ -86,6 +86,42 @@ impl<const N: usize> Lu<N> {
     }
 }
 
+/// `a x` for a row-major `N×N` matrix.
+#[inline]
+pub(crate) fn mat_vec<const N: usize>(a: &[[f64; N]; N], x: &[f64; N]) -> [f64; N] {
+    let mut r = [0.0; N];
+    for i in 0..N {
+        let mut s = 0.0;
+        for j in 0..N {
+            s += a[i][j] * x[j];
+        }
+        r[i] = s;
+    }
+    r
+}
+
+/// `out += M v`, `M` the identity when `None`.
+#[inline]
+pub(crate) fn add_mass_times<const N: usize>(
+    mass: &Option<[[f64; N]; N]>,
+    v: &[f64; N],
+    out: &mut [f64; N],
+) {
+    match mass {
+        None => {
+            for n in 0..N {
+                out[n] += v[n];
+            }
+        }
+        Some(m) => {
+            let mv = mat_vec(m, v);
+            for n in 0..N {
+                out[n] += mv[n];
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
