@@ -20,7 +20,7 @@ fn tight() -> Config {
 /// 1998 gives λ1 = 0.905630...), within (0.02, 0.01, 0.05); the sum is −(σ + 1 + β).
 #[test]
 fn lorenz_spectrum() {
-    let p = Lorenz::default();
+    let p = Lorenz::CLASSICAL;
     let s = Settings {
         k: 3,
         transient: 50.0,
@@ -64,7 +64,7 @@ fn lorenz_spectrum() {
 /// 0.09 — sources disagree on λ3, so the invariant is tested: Σλ = ⟨a + x − c⟩).
 #[test]
 fn rossler_leading_exponent_and_liouville() {
-    let p = Rossler::default();
+    let p = Rossler::CLASSICAL;
     let s = Settings {
         k: 3,
         transient: 200.0,
@@ -90,7 +90,8 @@ fn rossler_leading_exponent_and_liouville() {
 /// y' = A y: the exponents are the real parts of A's eigenvalues, exactly (−1, −10, −1e3, −1e4).
 #[test]
 fn linear_system_exponents_are_eigenvalues() {
-    let p = LinearStiff::default();
+    let case = LinearStiff::default();
+    let p = case.problem();
     // Once the tangents have aligned with the Schur vectors of A (the tangent transient),
     // R's diagonal over each interval is exactly exp(λ_j τ).
     let s = Settings {
@@ -101,7 +102,7 @@ fn linear_system_exponents_are_eigenvalues() {
         n_blocks: 4,
         ..Settings::default()
     };
-    let sp = spectrum(&p, &tight(), 0.0, p.initial(), &s, None).unwrap();
+    let sp = spectrum(&p, &tight(), 0.0, case.initial(), &s, None).unwrap();
     let want = [-1.0, -10.0, -1000.0, -1e4];
     for j in 0..4 {
         assert!(

@@ -129,16 +129,16 @@ impl<G: Fn(&[f64; N]) -> f64, const N: usize> EventDetector<G, N> {
 mod tests {
     use super::*;
     use crate::problems::DampedRotation;
-    use crate::{Config, Problem, StepOutcome};
+    use crate::{Config, StepOutcome};
 
     /// On y' = A y with a closed-form solution, every rising zero of y1 is located to far
     /// below the tolerance: compare with a bisection on the exact solution.
     #[test]
     fn crossings_match_the_exact_solution() {
-        let p = DampedRotation::default();
-        let y0 = p.initial();
+        let rot = DampedRotation::default();
+        let p = rot.problem();
         let cfg = Config::default().with_rtol(1e-10).with_atol(1e-12);
-        let mut s = Rodas::new(&p, cfg, 0.0, y0).unwrap();
+        let mut s = Rodas::new(&p, cfg, 0.0, rot.initial()).unwrap();
         s.set_stop_time(8.0).unwrap();
         let mut ev = EventDetector::new(|y: &[f64; 2]| y[0], Direction::Rising);
         ev.prime(&s);
@@ -150,7 +150,7 @@ mod tests {
             }
         }
         // Exact rising zeros by scanning and bisecting the closed form.
-        let g = |t: f64| p.exact(t)[0];
+        let g = |t: f64| rot.exact(t)[0];
         let mut exact = vec![];
         let n = 80_000;
         for i in 0..n {
@@ -173,6 +173,5 @@ mod tests {
         for (f, e) in found.iter().zip(&exact) {
             assert!((f - e).abs() < 1e-8, "crossing at {f}, exact {e}");
         }
-        let _ = p.jacobian_trace(&y0);
     }
 }

@@ -8,7 +8,7 @@
 //! References:
 //! - Hairer & Wanner, *Solving ODEs II*, 2nd ed. 1996 ("HW II").
 //! - Mazzia & Magherini, *Test Set for IVP Solvers*, release 2.4 ("Test Set").
-//! - Closed-form solutions of the linear problems built in `problems.rs`.
+//! - Closed-form solutions of the linear problems built in `src/problems/`.
 //!
 //! `tests/data/` records how the reference values that are not taken from a publication were
 //! computed (independent SciPy Radau runs), and an independent NumPy Rodas4 with Hairer's
@@ -287,15 +287,16 @@ fn hires_matches_test_set_reference() {
 /// gives a global error proportional to the tolerance), and each error is within `100 × rtol`.
 #[test]
 fn linear_stiff_error_is_proportional_to_tolerance() {
-    let p = LinearStiff::default();
-    let exact = p.exact(LinearStiff::T_END);
+    let case = LinearStiff::default();
+    let p = case.problem();
+    let exact = case.exact(LinearStiff::T_END);
     let tols = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10];
     let mut errs = Vec::new();
     for &tol in &tols {
         let (y, st) = solve(
             &p,
             Config::default().with_rtol(tol).with_atol(tol),
-            p.initial(),
+            case.initial(),
             LinearStiff::T_END,
         );
         let e = max_of(&rel_err(&y, &exact));
@@ -319,15 +320,16 @@ fn linear_stiff_error_is_proportional_to_tolerance() {
 /// The same on the non-stiff damped rotation (`-0.1 ± 2i`) over `[0, 10]`, about three periods.
 #[test]
 fn damped_rotation_error_is_proportional_to_tolerance() {
-    let p = DampedRotation::default();
-    let exact = p.exact(DampedRotation::T_END);
+    let case = DampedRotation::default();
+    let p = case.problem();
+    let exact = case.exact(DampedRotation::T_END);
     let tols = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10];
     let mut errs = Vec::new();
     for &tol in &tols {
         let (y, st) = solve(
             &p,
             Config::default().with_rtol(tol).with_atol(tol),
-            p.initial(),
+            case.initial(),
             DampedRotation::T_END,
         );
         let e = max_of(&rel_err(&y, &exact));
@@ -354,14 +356,20 @@ fn damped_rotation_error_is_proportional_to_tolerance() {
 /// `log2(err(h)/err(h/2))` for `h = 2/20 … 2/160` lie in `[3.7, 4.3]`.
 #[test]
 fn fixed_step_order_is_four() {
-    let p = DampedRotation::default();
+    let case = DampedRotation::default();
+    let p = case.problem();
     let t_end = 2.0;
-    let exact = p.exact(t_end);
+    let exact = case.exact(t_end);
     let ns = [20u32, 40, 80, 160];
     let mut errs = Vec::new();
     for &n in &ns {
         let h = t_end / n as f64;
-        let (y, st) = solve(&p, Config::default().with_fixed_step(h), p.initial(), t_end);
+        let (y, st) = solve(
+            &p,
+            Config::default().with_fixed_step(h),
+            case.initial(),
+            t_end,
+        );
         assert_eq!(st.n_rejected, 0);
         assert!(
             st.n_accepted.abs_diff(n as u64) <= 1,
@@ -394,12 +402,13 @@ fn fixed_step_order_is_four() {
 /// components may show order reduction, HW II Sect. IV.15).
 #[test]
 fn fixed_step_is_stable_on_the_stiff_linear_problem() {
-    let p = LinearStiff::default();
-    let exact = p.exact(LinearStiff::T_END);
+    let case = LinearStiff::default();
+    let p = case.problem();
+    let exact = case.exact(LinearStiff::T_END);
     let (y, _) = solve(
         &p,
         Config::default().with_fixed_step(0.02),
-        p.initial(),
+        case.initial(),
         LinearStiff::T_END,
     );
     let e = max_of(&rel_err(&y, &exact));
@@ -491,7 +500,7 @@ fn dense_output_matches_exact_solutions() {
     let rot = DampedRotation::default();
     check_dense_output(
         "DampedRotation",
-        &rot,
+        &rot.problem(),
         rot.initial(),
         DampedRotation::T_END,
         1e-8,
@@ -501,7 +510,7 @@ fn dense_output_matches_exact_solutions() {
     let lin = LinearStiff::default();
     check_dense_output(
         "LinearStiff",
-        &lin,
+        &lin.problem(),
         lin.initial(),
         LinearStiff::T_END,
         1e-8,
@@ -526,14 +535,15 @@ fn dense_output_matches_exact_solutions() {
 /// dense-output error is about 0.2 × tol.)
 #[test]
 fn linear_dae_matches_exact_solution() {
-    let p = LinearDae;
-    let exact = p.exact(LinearDae::T_END);
+    let case = LinearDae;
+    let p = case.problem();
+    let exact = case.exact(LinearDae::T_END);
     for tol in [1e-6, 1e-8, 1e-10] {
         let mut s = Rodas::new(
             &p,
             Config::default().with_rtol(tol).with_atol(tol),
             0.0,
-            p.initial(),
+            case.initial(),
         )
         .unwrap();
         s.set_stop_time(LinearDae::T_END).unwrap();
@@ -559,11 +569,11 @@ fn linear_dae_matches_exact_solution() {
     check_dense_output(
         "LinearDae",
         &p,
-        p.initial(),
+        case.initial(),
         LinearDae::T_END,
         1e-8,
         1e-10,
-        |t, y| p.exact_from(t, y),
+        |t, y| case.exact_from(t, y),
     );
 }
 
@@ -615,7 +625,7 @@ fn tangents_equal_the_flow_derivative() {
             "{name}: tangent error {worst:e} (scale {scale:e})"
         );
     }
-    let lorenz = Lorenz::default();
+    let lorenz = Lorenz::CLASSICAL;
     check("Lorenz", &lorenz, lorenz.initial(), 1.0);
     check(
         "VanDerPolMu(5)",

@@ -1,44 +1,25 @@
 //! The integrator on a linear problem with a closed-form solution.
 
 use super::*;
-use crate::JacobianDerivative;
+use crate::problems::DampedRotation;
 
-/// `y' = A y` with `A = [[-1, 2], [-2, -1]]` (eigenvalues −1 ± 2i): exact solution
-/// `e^{-t} R(2t) y0`, rotating clockwise.
-struct Spiral;
-impl Problem<2> for Spiral {
-    fn rhs_inplace(&self, y: &[f64; 2], dy: &mut [f64; 2]) -> Result<(), OutOfDomain> {
-        dy[0] = -y[0] + 2.0 * y[1];
-        dy[1] = -2.0 * y[0] - y[1];
-        Ok(())
-    }
-    fn jacobian_inplace(&self, _y: &[f64; 2], j: &mut [[f64; 2]; 2]) -> Result<(), OutOfDomain> {
-        *j = [[-1.0, 2.0], [-2.0, -1.0]];
-        Ok(())
-    }
-}
-impl JacobianDerivative<2> for Spiral {
-    fn jacobian_derivative_inplace(
-        &self,
-        _y: &[f64; 2],
-        dj: &mut [[[f64; 2]; 2]; 2],
-    ) -> Result<(), OutOfDomain> {
-        *dj = [[[0.0; 2]; 2]; 2];
-        Ok(())
-    }
-}
+/// `y' = A y` with eigenvalues −1 ± 2i in a non-normal basis, solved in closed form.
+const SPIRAL: DampedRotation = DampedRotation {
+    alpha: -1.0,
+    omega: 2.0,
+};
+
 fn spiral_exact(t: f64, y0: [f64; 2]) -> [f64; 2] {
-    let (s, c) = (2.0 * t).sin_cos();
-    let e = (-t).exp();
-    [e * (c * y0[0] + s * y0[1]), e * (-s * y0[0] + c * y0[1])]
+    SPIRAL.exact_from(t, &y0)
 }
 
 #[test]
 fn fixed_step_error_falls_at_order_four() {
+    let spiral = SPIRAL.problem();
     let y0 = [1.0, 0.5];
     let exact = spiral_exact(2.0, y0);
     let err = |h: f64| {
-        let mut s = Rodas::new(&Spiral, Config::default().with_fixed_step(h), 0.0, y0).unwrap();
+        let mut s = Rodas::new(&spiral, Config::default().with_fixed_step(h), 0.0, y0).unwrap();
         let y = s.integrate_to(2.0).unwrap();
         ((y[0] - exact[0]).powi(2) + (y[1] - exact[1]).powi(2)).sqrt()
     };
@@ -53,13 +34,14 @@ fn fixed_step_error_falls_at_order_four() {
 
 #[test]
 fn tangents_of_a_linear_problem_are_the_flow_matrix() {
+    let spiral = SPIRAL.problem();
     // For y' = A y, Y(t) = exp(A t) exactly; each tangent column must equal the state
     // solution started from the unit vector, to the tolerance.
     let cfg = Config::default()
         .with_rtol(1e-10)
         .with_atol(1e-12)
         .with_tangent_tol(1e-10, 1e-12);
-    let mut s = Rodas::new(&Spiral, cfg, 0.0, [1.0, 0.5]).unwrap();
+    let mut s = Rodas::new(&spiral, cfg, 0.0, [1.0, 0.5]).unwrap();
     s.set_tangents(&[[1.0, 0.0], [0.0, 1.0]]).unwrap();
     s.integrate_to(1.5).unwrap();
     for (c, e) in [[1.0, 0.0], [0.0, 1.0]].iter().enumerate() {
@@ -76,9 +58,10 @@ fn tangents_of_a_linear_problem_are_the_flow_matrix() {
 
 #[test]
 fn dense_output_matches_step_ends_and_interior() {
+    let spiral = SPIRAL.problem();
     let y0 = [1.0, 0.5];
     let mut s = Rodas::new(
-        &Spiral,
+        &spiral,
         Config::default().with_rtol(1e-9).with_atol(1e-12),
         0.0,
         y0,
@@ -101,7 +84,8 @@ fn dense_output_matches_step_ends_and_interior() {
 
 #[test]
 fn stops_exactly_and_counts_work() {
-    let mut s = Rodas::new(&Spiral, Config::default(), 0.0, [1.0, 0.0]).unwrap();
+    let spiral = SPIRAL.problem();
+    let mut s = Rodas::new(&spiral, Config::default(), 0.0, [1.0, 0.0]).unwrap();
     s.integrate_to(1.0).unwrap();
     assert_eq!(s.t(), 1.0);
     let st = s.stats();
@@ -112,13 +96,14 @@ fn stops_exactly_and_counts_work() {
 
 #[test]
 fn rejects_bad_configuration() {
-    let e = Rodas::new(&Spiral, Config::default().with_rtol(-1.0), 0.0, [1.0, 0.0]).unwrap_err();
+    let spiral = SPIRAL.problem();
+    let e = Rodas::new(&spiral, Config::default().with_rtol(-1.0), 0.0, [1.0, 0.0]).unwrap_err();
     assert!(
         matches!(e, SolverError::InvalidConfig { field: "rtol", .. }),
         "{e}"
     );
     let e = Rodas::new(
-        &Spiral,
+        &spiral,
         Config::default().with_atol_vec(vec![1.0]),
         0.0,
         [1.0, 0.0],
@@ -128,7 +113,7 @@ fn rejects_bad_configuration() {
         matches!(e, SolverError::InvalidConfig { field: "atol", .. }),
         "{e}"
     );
-    let e = Rodas::new(&Spiral, Config::default(), 0.0, [f64::NAN, 0.0]).unwrap_err();
+    let e = Rodas::new(&spiral, Config::default(), 0.0, [f64::NAN, 0.0]).unwrap_err();
     assert!(
         matches!(e, SolverError::InvalidInitialState { index: 0, .. }),
         "{e}"

@@ -1,7 +1,7 @@
 """Independent reference values for peel_solver::problems, computed with SciPy's Radau (RADAU5,
 order 5; a different method family from the crate's Rodas4) with the exact Jacobian.
 
-Not run by the Rust tests: it records how the values quoted in problems.rs were obtained.
+Not run by the Rust tests: it records how the values quoted in src/problems/ were obtained.
 Run: python3 independent_references.py   (needs numpy and scipy; about one minute)
 
 Output recorded with SciPy 1.17.1, NumPy 2.4.6:
@@ -20,7 +20,7 @@ hires 1e-12 [0.0007371312573325661, 0.00014424857263161832, 5.888729740967564e-0
 hires 1e-13 [0.0007371312573325724, 0.0001442485726316196, 5.88872974096768e-05, 0.0011756513432831588,
              0.002386356198831512, 0.006238968252743431, 0.0028499983951858518, 0.0028500016048141306]
 
-Conclusions used in problems.rs:
+Conclusions used in src/problems/:
 - Robertson t=40: Y_REF_T40 from the rtol=1e-13 run (agrees with rtol=1e-12 to 1e-15 relative).
 - Robertson t=1e11 and HIRES: agree with the Test Set references to ~1e-12 relative.
 - VDPOL (eps=1e-6): the Test Set reference (1.706167732170469, -0.8928097010248125) is the solution

@@ -1,0 +1,56 @@
+//! A catalogue of standard test problems, used by the tests and the benches.
+//!
+//! Every problem implements [`Problem`](crate::Problem) with its exact Jacobian and the exact
+//! derivative of the Jacobian ([`JacobianDerivative`](crate::JacobianDerivative)), so each one can also drive the tangent
+//! (variational) integration used for Lyapunov exponents. Each problem carries its standard
+//! initial value (`Y0` / `initial()`), its standard time span, and, where one exists, a reference
+//! solution (published, or closed form through `exact`).
+//!
+//! Sources:
+//! - E. Hairer and G. Wanner, *Solving Ordinary Differential Equations II: Stiff and
+//!   Differential-Algebraic Problems*, 2nd ed., Springer 1996 (cited as "Hairer & Wanner II").
+//! - F. Mazzia and C. Magherini, *Test Set for IVP Solvers*, release 2.4, University of Bari,
+//!   2008 (cited as "Mazzia & Magherini, Test Set"). Its reference values were computed with
+//!   RADAU5 / RADAU in extended precision (`rtol = atol = h0 = 1.1e-18`).
+//!
+//! ## Map
+//! - Stiff: [`Robertson`] (ROBER), [`VanDerPol`] and [`VanDerPolMu`] (VDPOL, scaled and
+//!   unscaled), [`Hires`] (HIRES).
+//! - Linear: [`Linear`], `M y' = A y` for any matrix, and the cases built on it so that their
+//!   solutions are known in closed form, each handing out its problem with `problem()`:
+//!   [`LinearStiff`] (real eigenvalues over four decades), [`DampedRotation`] (complex pair,
+//!   non-normal), [`LinearDae`] (index-1 DAE with a singular mass matrix).
+//! - Chaotic flows for the Lyapunov code: [`Lorenz`], [`Rossler`].
+
+mod damped_rotation;
+mod hires;
+mod linear;
+mod linear_dae;
+mod linear_stiff;
+mod lorenz;
+mod robertson;
+mod rossler;
+#[cfg(test)]
+mod tests;
+mod van_der_pol;
+
+pub use damped_rotation::DampedRotation;
+pub use hires::Hires;
+pub use linear::Linear;
+pub use linear_dae::LinearDae;
+pub use linear_stiff::LinearStiff;
+pub use lorenz::Lorenz;
+pub use robertson::Robertson;
+pub use rossler::Rossler;
+pub use van_der_pol::{VanDerPol, VanDerPolMu};
+
+use crate::problem::OutOfDomain;
+
+/// `Err(OutOfDomain)` unless every component of `v` is finite.
+fn finite<const N: usize>(v: &[f64; N]) -> Result<(), OutOfDomain> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(OutOfDomain)
+    }
+}
