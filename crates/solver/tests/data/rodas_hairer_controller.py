@@ -14,7 +14,7 @@ hires 1e-06 369 1 maxrel 1.0269907461797268e-07
 hires 1e-08 2102 1 maxrel 1.0159292022700704e-10
 vdpol 0.0001 306 14 [ 1.70614915 -0.89282958]
 vdpol 1e-06 1041 11 [ 1.70616725 -0.89281021]
-peel_solver on the same runs (tests/validation.rs prints them): HIRES rtol=1e-4/1e-6/1e-8 with
+peel_solver on the same runs (tests/validation/ prints them): HIRES rtol=1e-4/1e-6/1e-8 with
 atol=1e-4*rtol: 127/3, 516/0, 3093/0 accepted/rejected; VDPOL rtol=atol=1e-4: 350/88,
 rtol=atol=1e-6: 1294/8.
 """
