@@ -1,8 +1,8 @@
 //! Fixed-size dense LU with partial pivoting.
 //!
-//! At the sizes of this project (n = 4 for the tape model) faer's per-call overhead is about
-//! five times a whole hand-written 4×4 LU (`shared/notes/linear-algebra.md`, re-measured in
-//! `benches/step.rs`), so the per-step linear algebra is fixed-size code on the stack.
+//! At the sizes of this project (n = 4 for the tape model) faer's low-level LU costs 4.4–5.4
+//! times this hand-written 4×4 LU per factorisation (`benches/step/`, BENCHMARKS.md
+//! Sect. 2), so the per-step linear algebra is fixed-size code on the stack.
 
 /// `A = P L U` stored in place (Golub & Van Loan, Alg. 3.4.1), with the reciprocals of
 /// U's diagonal: a Rodas4 step makes six (state) or more (tangents) solves with one
