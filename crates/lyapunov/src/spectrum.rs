@@ -1,0 +1,185 @@
+//! A whole spectrum run ([`spectrum`]: transient, tangent transient, measurement), its
+//! [`Settings`] and its result, [`Spectrum`].
+
+use crate::{LyapunovError, Tracker};
+use peel_solver::{Config, JacobianDerivative, Problem, Rodas, Stats, StepOutcome};
+use serde::{Deserialize, Serialize};
+
+/// Settings of a spectrum run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Settings {
+    /// Number of exponents (1 ≤ k ≤ N).
+    pub k: usize,
+    /// State-only transient (s), discarded.
+    pub transient: f64,
+    /// Tangent transient (s): tangents are integrated and re-orthonormalised but not counted,
+    /// so they align with the Oseledets directions first.
+    pub tangent_transient: f64,
+    /// Measured time (s).
+    pub t_measure: f64,
+    /// Re-orthonormalisation interval (s); 0 means after every step.
+    pub tau: f64,
+    /// Blocks for the standard errors (block means of the exponents).
+    pub n_blocks: usize,
+    /// Running estimates recorded every this many seconds (0: none).
+    pub history_dt: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            k: 1,
+            transient: 100.0,
+            tangent_transient: 10.0,
+            t_measure: 1000.0,
+            tau: 0.0,
+            n_blocks: 20,
+            history_dt: 0.0,
+        }
+    }
+}
+
+impl Settings {
+    fn validate(&self, n: usize) -> Result<(), LyapunovError> {
+        let bad = |field, reason: String| Err(LyapunovError::InvalidSettings { field, reason });
+        if self.k == 0 || self.k > n {
+            return bad("k", format!("must be in 1..={n}, got {}", self.k));
+        }
+        for (name, v) in [
+            ("transient", self.transient),
+            ("tangent_transient", self.tangent_transient),
+            ("tau", self.tau),
+            ("history_dt", self.history_dt),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(name, format!("must be finite and >= 0, got {v}"));
+            }
+        }
+        if !(self.t_measure.is_finite() && self.t_measure > 0.0) {
+            return bad(
+                "t_measure",
+                format!("must be finite and > 0, got {}", self.t_measure),
+            );
+        }
+        if self.n_blocks < 2 {
+            return bad("n_blocks", format!("must be >= 2, got {}", self.n_blocks));
+        }
+        Ok(())
+    }
+}
+
+/// One running estimate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HistoryPoint {
+    pub t: f64,
+    pub exponents: Vec<f64>,
+}
+
+/// Progress of a run, for observers.
+#[derive(Debug, Clone, Copy)]
+pub struct Progress<'a> {
+    /// Time since the start of the run (transients included).
+    pub t: f64,
+    pub t_total: f64,
+    /// Running exponents (empty during transients).
+    pub running: &'a [f64],
+}
+
+/// The result of a spectrum run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Spectrum {
+    /// Descending.
+    pub exponents: Vec<f64>,
+    /// Standard error of each exponent from block means.
+    pub stderr: Vec<f64>,
+    /// Time average of trace(J) over the measured window.
+    pub trace_mean: f64,
+    /// `|Σλ − ⟨tr J⟩| / |⟨tr J⟩|` when the full spectrum was computed.
+    pub liouville_mismatch: Option<f64>,
+    pub kaplan_yorke: f64,
+    pub t_measured: f64,
+    pub stats: Stats,
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub history: Vec<HistoryPoint>,
+    /// State at the end of the run.
+    pub final_state: Vec<f64>,
+    pub final_t: f64,
+}
+
+/// A whole spectrum run from `(t0, y0)`: transient, tangent transient, measurement.
+pub fn spectrum<P: JacobianDerivative<N>, const N: usize>(
+    problem: &P,
+    cfg: &Config,
+    t0: f64,
+    y0: [f64; N],
+    settings: &Settings,
+    observer: Option<&mut dyn FnMut(Progress<'_>)>,
+) -> Result<Spectrum, LyapunovError> {
+    settings.validate(N)?;
+    let mut solver = Rodas::new(problem, cfg.clone(), t0, y0)?;
+    let mut transient_stats = Stats::default();
+    if settings.transient > 0.0 {
+        solver.integrate_to(t0 + settings.transient)?;
+        transient_stats = *solver.stats();
+        // A fresh solver for the tangent phase, so its counters tell the tangent run's cost.
+        solver = Rodas::new(problem, cfg.clone(), solver.t(), *solver.y())?;
+    }
+    let block_len = settings.t_measure / settings.n_blocks as f64;
+    let mut tr = Tracker::new(solver, settings.k, settings.tau, block_len * (1.0 - 1e-9))?;
+    let t_meas0 = t0 + settings.transient + settings.tangent_transient;
+    if settings.tangent_transient > 0.0 {
+        tr.set_stop_time(t_meas0)?;
+        while tr.step()? == StepOutcome::Stepped {}
+    }
+    tr.start_measuring();
+    tr.set_stop_time(t_meas0 + settings.t_measure)?;
+    let history = measure(&mut tr, settings, t0, observer)?;
+    let mut s = tr.estimate();
+    s.stats += transient_stats;
+    s.history = history;
+    Ok(s)
+}
+
+/// The measured window, up to the tracker's stop time: the running estimates every
+/// `history_dt` and the observer about 200 times over the whole run (from `t0`).
+fn measure<P: Problem<N>, const N: usize>(
+    tr: &mut Tracker<'_, P, N>,
+    settings: &Settings,
+    t0: f64,
+    mut observer: Option<&mut dyn FnMut(Progress<'_>)>,
+) -> Result<Vec<HistoryPoint>, LyapunovError> {
+    let t_total = settings.transient + settings.tangent_transient + settings.t_measure;
+    let mut history = Vec::new();
+    let mut next_hist = tr.solver().t() + settings.history_dt;
+    let report_dt = t_total / 200.0;
+    let mut next_report = tr.solver().t();
+    let mut running = vec![0.0; settings.k];
+    loop {
+        let out = tr.step()?;
+        let t = tr.solver().t();
+        if settings.history_dt > 0.0 && t >= next_hist {
+            tr.running(&mut running);
+            history.push(HistoryPoint {
+                t: tr.t_measured(),
+                exponents: running.clone(),
+            });
+            next_hist += settings.history_dt;
+        }
+        if let Some(obs) = observer.as_deref_mut() {
+            if t >= next_report || out == StepOutcome::ReachedStop {
+                tr.running(&mut running);
+                obs(Progress {
+                    t: t - t0,
+                    t_total,
+                    running: &running,
+                });
+                next_report = t + report_dt;
+            }
+        }
+        if out == StepOutcome::ReachedStop {
+            break;
+        }
+    }
+    Ok(history)
+}
