@@ -1,9 +1,10 @@
 //! Householder QR of a few tangent columns, on the stack.
 //!
 //! Householder keeps orthogonality to machine precision where modified Gram–Schmidt loses
-//! digits on nearly parallel columns (`shared/notes/linear-algebra.md`: 7e-16 against 2e-14
-//! on 4×4), and re-orthonormalisation may run every step, so it is fixed-size code rather
-//! than a faer call (whose fixed overhead is several times a whole 4×4 QR).
+//! digits on nearly parallel columns, in proportion to their condition number (Golub & Van
+//! Loan, *Matrix Computations*, Sect. 5.2), and re-orthonormalisation may run every step, so
+//! it is fixed-size code rather than a faer call (whose fixed overhead is several times a
+//! whole 4×4 QR).
 
 /// Factor the `N × k` matrix whose columns are `cols` (k = `cols.len()` ≤ N) as `Q R`;
 /// on return `cols` holds the first `k` columns of `Q` and `r_diag[j] = |R_jj|`.

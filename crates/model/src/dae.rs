@@ -6,8 +6,8 @@ use peel_solver::{JacobianDerivative, OutOfDomain, Problem};
 
 /// The earlier, singular model: the tape's kinetic energy is dropped, so Eq. (3)'s left side
 /// `m ü` vanishes and what was the equation of motion for `v` becomes the algebraic
-/// constraint `0 = f(v, V) - k u (1 - cos θ)`. PHYSICS.md: "At m = 1e-4 the dynamics approach
-/// the earlier singular (DAE) model"; the 2005 paper compares its Fig. 2 against it.
+/// constraint `0 = f(v, V) - k u (1 - cos θ)`. As `m → 0` the ODE's dynamics approach this
+/// singular model; the 2005 paper compares the ODE at `m = 1e-4` with it (its Fig. 2).
 ///
 /// In `M y' = F(y)` form with `M = diag(1, 1, 1, 0)`, `c = cos θ`, `α̇ = ω - v/R`:
 ///

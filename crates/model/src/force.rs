@@ -166,7 +166,7 @@ mod tests {
     }
 
     #[test]
-    fn value_matches_eq8_written_out() {
+    fn value_matches_eq9_written_out() {
         // Eq. (9) of the paper, term by term with powf, as the reference.
         let reference = |v: f64, vv: f64| {
             402.0 * v.powf(0.34) + 171.0 * v.powf(0.16) + 68.0 * (v / 7.7).exp()

@@ -39,9 +39,8 @@
 //! Its falling branch (`∂f/∂v < 0`) makes the steady state `(0, V/R, f(V,V)/k, V)` unstable
 //! for `V` in [`unstable_window`], about `(0.579, 4.982)`.
 //!
-//! Equation numbers are those of the paper's LaTeX source (`shared/paper`): each `eqnarray`
-//! row without `\nonumber` counts, which makes the written-out `v̇` Eq. (8) and the peel force
-//! Eq. (9). PHYSICS.md calls them (7) and (8).
+//! Equation numbers are the paper's: the written-out `v̇` is Eq. (8) and the peel force
+//! Eq. (9).
 //!
 //! # Map of the crate
 //!

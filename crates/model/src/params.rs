@@ -114,7 +114,7 @@ mod tests {
 
     #[test]
     fn defaults_are_the_papers() {
-        // Paper: k = 1000 N/m, R = 0.1 m, l = 1 m (PHYSICS.md, "Constants").
+        // De & Ananthakrishna (2005): k = 1000 N/m, R = 0.1 m, l = 1 m.
         let c = Constants::default();
         assert_eq!((c.k, c.r, c.l), (1000.0, 0.1, 1.0));
         assert!(c.validate().is_ok());

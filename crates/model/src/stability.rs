@@ -59,7 +59,7 @@ pub(crate) fn stability_of(
 /// Both ends are found by bisection to an absolute 1e-12, after a scan that brackets them.
 pub fn unstable_window() -> (f64, f64) {
     // Above zero, ∂f/∂v → +∞ as V → 0+, and the falling branch is gone well before V = 50
-    // (PHYSICS.md: "gone just above V = 5"); the scan step is fine enough not to miss a
+    // (at V ≈ 5.57, `tests/force.rs`); the scan step is fine enough not to miss a
     // narrow interval there.
     let slope = |vv: f64| peel_force_dv(vv, vv).expect("V > 0 is in the domain of f");
     let (lo, hi, n) = (0.05_f64, 50.0_f64, 4000);

@@ -20,8 +20,9 @@ fn root(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 
 #[test]
 fn extrema_at_v_equal_one() {
-    // PHYSICS.md ("Peel force"): for V = 1, local maximum 280.8 N at v = 0.673, local minimum
-    // 198.3 N at v = 8.24. Quoted to 4 and 3 figures; checked to that precision.
+    // Eq. (9) at V = 1, the folds of the paper's Fig. 1(b): local maximum 280.8 N at
+    // v = 0.673, local minimum 198.3 N at v = 8.24. Quoted to 4 and 3 figures; checked to
+    // that precision.
     let force = PeelForce::new(1.0).unwrap();
     let slope = |v: f64| force.dv(v).unwrap();
     let v_max = root(slope, 0.1, 3.0);
@@ -37,15 +38,15 @@ fn extrema_at_v_equal_one() {
 
 #[test]
 fn slope_blows_up_at_small_v() {
-    // PHYSICS.md: "df/dv -> +infinity as v -> 0+" (the v^0.16 term dominates).
+    // Eq. (9): df/dv -> +infinity as v -> 0+ (the v^0.16 term's 27.36 v^-0.84 dominates).
     assert!(peel_force_dv(1e-8, 1.0).unwrap() > 1e7);
 }
 
 #[test]
 fn falling_branch_disappears_near_5_57() {
-    // PHYSICS.md: "The falling branch shrinks as V grows and is gone just above V = 5".
+    // The falling branch of Eq. (9) shrinks as V grows and is gone just above V = 5.
     // Computed here (and by an independent scan): the minimum over v of ∂f/∂v crosses 0 at
-    // V ≈ 5.571, so "just above 5" means about 5.57; the unstable window ends earlier (4.982)
+    // V ≈ 5.571; the unstable window ends earlier (4.982)
     // because it asks for the slope at v = V, which leaves the shrinking branch before it
     // vanishes.
     let has_falling_branch =
@@ -55,8 +56,9 @@ fn falling_branch_disappears_near_5_57() {
 }
 
 #[test]
-fn unstable_window_matches_physics_notes() {
-    // PHYSICS.md ("Fixed point and its stability"): 0.579 < V < 4.982 to 3 figures.
+fn unstable_window_is_0_579_to_4_982() {
+    // The fixed point is unstable where ∂f/∂v(V, V) < 0 (the paper's Hopf condition):
+    // 0.579 < V < 4.982 to 3 figures (README: 0.5789 < V < 4.9817).
     let (lo, hi) = unstable_window();
     println!("unstable window: ({lo:.12}, {hi:.12})");
     assert!((lo - 0.579).abs() < 5e-4, "lo = {lo}");

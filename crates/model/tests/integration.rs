@@ -4,8 +4,9 @@ use peel_model::{Params, TapeModel};
 use peel_solver::Config;
 use peel_solver::Rodas;
 
-/// Issue #2's accuracy check: at (I, m, V) = (1e-2, 0.1, 4), 2 s from the fixed point with v
-/// raised by 1%, rtol 1e-8 and rtol 1e-11 agree to 1e-6 relative at t = 2.
+/// The integration is converged at the paper's periodic point: at (I, m, V) = (1e-2, 0.1, 4),
+/// 2 s from the fixed point with v raised by 1%, rtol 1e-8 and rtol 1e-11 agree to 1e-6
+/// relative (components below 1e-3 absolute) at t = 2.
 #[test]
 fn two_tolerances_agree_at_the_periodic_point() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 4.0).unwrap()).unwrap();

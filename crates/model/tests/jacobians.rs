@@ -9,7 +9,7 @@ use proptest::prelude::*;
 
 const TOL: f64 = 1e-6;
 
-/// Random `(I, m, V)`, log-uniform over the paper's ranges (PHYSICS.md: I in [1e-5, 1e-2],
+/// Random `(I, m, V)`, log-uniform over the paper's ranges (its Fig. 5: I in [1e-5, 1e-2],
 /// m in [1e-4, 0.1]; V in [0.5, 5] covers the unstable window).
 fn params() -> impl Strategy<Value = Params> {
     (0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64).prop_map(|(a, b, c)| {

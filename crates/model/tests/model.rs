@@ -254,8 +254,8 @@ fn params_errors_name_the_parameter() {
 
 #[test]
 fn geometry_at_alpha_zero_and_dl_dt() {
-    // PHYSICS.md ("Geometry"): at alpha = 0, L = l - R and cos θ = 0;
-    // dL/dt = -R cos θ dα/dt, i.e. dL/dα = -R cos θ.
+    // From L = sqrt(l² - 2 l R cos α + R²) and cos θ = -l sin α / L (the crate docs): at
+    // alpha = 0, L = l - R and cos θ = 0; dL/dα = l R sin α / L = -R cos θ.
     let c = Constants::default();
     let g = geometry(0.0, &c);
     assert!((g.length - (c.l - c.r)).abs() < 1e-15);

@@ -81,7 +81,9 @@ pub struct Config {
     pub tangent_rtol: f64,
     pub tangent_atol: f64,
     /// Put the tangent columns inside the error norm. Without it, an L-stable method damps
-    /// fast unstable tangent directions that the state's error never sees (issue #3's trap).
+    /// fast unstable tangent directions that the state's error never sees: for the tape model's
+    /// full spectrum the Liouville mismatch is then 0.37 and 0.97 at the two benchmarked points
+    /// and λ4 is wrong (BENCHMARKS.md).
     pub tangent_error_control: bool,
     /// First step; `None` chooses it by Hairer's starting-step algorithm (Hairer, Nørsett &
     /// Wanner I, Sect. II.4).
