@@ -7,7 +7,7 @@ use peel_lyapunov::{floquet, spectrum, Settings};
 use peel_model::{Params, TapeModel};
 use peel_solver::events::Direction;
 use peel_solver::problems::{LinearStiff, Lorenz, Rossler, VanDerPolMu};
-use peel_solver::{Config, Problem, Rodas};
+use peel_solver::{Config, Rodas};
 
 fn tight() -> Config {
     Config::default()
@@ -183,7 +183,7 @@ fn van_der_pol_limit_cycle() {
         100.0,
     )
     .unwrap();
-    // Period of the μ = 1 cycle: 6.6632868593 (Hairer, Nørsett & Wanner I, Sect. II.? / standard value).
+    // Period of the μ = 1 cycle: the standard value 6.6632868593.
     assert!(
         (fl.period - 6.663_286_859).abs() < 1e-6,
         "T = {}",
@@ -199,8 +199,8 @@ fn van_der_pol_limit_cycle() {
 }
 
 /// The tangent columns must be the derivative of the flow: compare with central differences
-/// of the state at t = 1 (tape model, chaotic point), which checks the coupling block
-/// ∂(JY)/∂y of the variational Rosenbrock step.
+/// of the state over 0.2 s from a state 5 s into the run (tape model, chaotic point), which
+/// checks the coupling block ∂(JY)/∂y of the variational Rosenbrock step.
 #[test]
 fn tape_tangents_match_finite_differences_of_the_flow() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
@@ -246,7 +246,6 @@ fn tape_tangents_match_finite_differences_of_the_flow() {
             );
         }
     }
-    let _ = m.jacobian_trace(&y0).unwrap();
 }
 
 /// Paper, Fig. 3(e): at (I, m, V) = (1e-2, 0.1, 1) the largest exponent is about 4.4 1/s.
@@ -274,9 +273,9 @@ fn tape_chaotic_point_leading_exponent() {
     );
 }
 
-/// Full spectrum at the chaotic point: Liouville holds to 1e-3 and one exponent is within
-/// three standard errors of zero. The fourth (fast, ≈ −2e4 1/s) column is what makes this
-/// expensive; 100 s measured.
+/// Full spectrum at the chaotic point: Liouville holds to 1e-3, one exponent is within three
+/// standard errors of zero, and λ1 > 3. The fourth (fast, ≈ −2e4 1/s) column is what makes
+/// this expensive; 60 s measured.
 #[test]
 fn tape_chaotic_point_full_spectrum_invariants() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
