@@ -31,7 +31,9 @@
 //! - [`Config`]: tolerances (per component), step limits, the step-size [`Controller`]
 //!   (Hairer's predictive controller of `rodas.f` by default, PI as an option); [`Tol`].
 //! - [`Rodas`]: the integrator: [`Rodas::step`], [`Rodas::integrate_to`],
-//!   [`Rodas::dense_output`]; [`Stats`] counts the work.
+//!   [`Rodas::dense_output`], [`Rodas::set_tangents`]; [`Stats`] counts the work. Its code is
+//!   in `solver/` (the step loop, one attempt, the step-size controller, the tangents, the
+//!   dense output), the method's coefficients and their order conditions in `rodas.rs`.
 //! - [`events`]: zero crossings of a function of the state, located on the dense output.
 //! - [`problems`]: the standard test problems shared by tests and benches.
 //! - [`SolverError`]: why an integration stopped.
