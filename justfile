@@ -42,7 +42,7 @@ sweep-paper:
 paper-figures:
     cargo run --release -- plot paper --out results/paper
 
-# Peel against SciPy, numba/numbalsoda and diffsol (issue 6): venv + peer crate + all runs;
+# Peel against SciPy, numba/numbalsoda and diffsol: venv + peer crate + all runs;
 # writes target/peers/results.json and the "Peers" section of BENCHMARKS.md. About 8 min.
 bench-peers:
     bash bench/peers/run.sh

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The peer benchmark of issue 6 (`just bench-peers`): venv + PyPI peers, the Rust peer crate,
+# The peer benchmark (`just bench-peers`): venv + PyPI peers, the Rust peer crate,
 # then python/run.py (all measurements, target/peers/results.json, BENCHMARKS.md section).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"

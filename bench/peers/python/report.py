@@ -233,7 +233,7 @@ def markdown(res, groups, targets):
 def write_benchmarks(path, section):
     text = open(path).read()
     if BEGIN not in text or END not in text:
-        text = text.rstrip("\n") + "\n\n## Peers (issue 6)\n\n" + BEGIN + "\n" + END + "\n"
+        text = text.rstrip("\n") + "\n\n## Peers\n\n" + BEGIN + "\n" + END + "\n"
     a = text.index(BEGIN) + len(BEGIN)
     b = text.index(END)
     text = text[:a] + "\n" + section + text[b:]

@@ -1,4 +1,4 @@
-"""Driver of the peer benchmark (issue 6). Run by ../run.sh (``just bench-peers``) inside the
+"""Driver of the peer benchmark. Run by ../run.sh (``just bench-peers``) inside the
 venv target/peers-venv. Steps:
 
 1. start states from peel (fixed point with v raised 1%, 20 s transient), dumped to JSON;

@@ -1,6 +1,7 @@
-"""The tape model of De & Ananthakrishna (PRE 2005), Eqs. (4)-(8) of PHYSICS.md, for the
-Python peers: a pure-Python right-hand side and Jacobian (``math`` on floats, what a
-physicist would write for ``solve_ivp``) and numba-compiled versions of the same code
+"""The tape model of De & Ananthakrishna (PRE 2005), Eqs. (4)-(6), (8) and the peel force
+(9) (numbered as in the paper; see docs/model.md), for the Python peers: a pure-Python
+right-hand side and Jacobian (``math`` on floats, what a physicist would write for
+``solve_ivp``) and numba-compiled versions of the same code
 (``njit`` functions for SciPy, a ``cfunc`` for numbalsoda).
 
 State y = (alpha, omega, u, v). With c = cos(theta), D = 1 - c, adot = omega - v/R,

@@ -1,4 +1,4 @@
-//! The Rust side of the peer benchmark (issue 6): peel's Rodas4 and diffsol's BDF, TR-BDF2 and
+//! The Rust side of the peer benchmark: peel's Rodas4 and diffsol's BDF, TR-BDF2 and
 //! ESDIRK34 on the tape model, state only and with one tangent vector (leading Lyapunov
 //! exponent). One measurement per process call; `python/run.py` interleaves the calls and
 //! collects the JSON each prints on stdout. Timing (wall and process CPU) is inside the call,
@@ -75,7 +75,7 @@ impl Point {
     }
 }
 
-/// `(I, m, V)` of the two points of the issue.
+/// `(I, m, V)` of the two benchmark points: chaotic, and stiff (small tape mass).
 const POINTS: [(&str, f64, f64, f64); 2] =
     [("chaotic", 1e-2, 0.1, 1.0), ("stiff", 1e-3, 1e-4, 1.0)];
 const TRANSIENT: f64 = 20.0;

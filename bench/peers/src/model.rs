@@ -1,6 +1,7 @@
-//! The tape model written again from the paper's equations (PHYSICS.md, Eqs. (4)–(8)), the way
-//! a user of a general-purpose solver would write it: plain `f64`, `powf` for the fractional
-//! powers, the Jacobian derived by hand. Used by the diffsol runs; `main.rs` checks it against
+//! The tape model written again from the equations of De & Ananthakrishna (2005), Eqs.
+//! (4)–(6), (8) and the peel force (9) (numbered as in the paper; see docs/model.md), the
+//! way a user of a general-purpose solver would write it: plain `f64`, `powf` for the
+//! fractional powers, the Jacobian derived by hand. Used by the diffsol runs; `main.rs` checks it against
 //! `peel_model::TapeModel` point by point before anything is timed.
 
 /// `(I, m, V)` and the constants `k`, `R`, `l`.
@@ -32,7 +33,7 @@ impl Tape {
         }
     }
 
-    /// Eq. (8): `f(v, V)` and `∂f/∂v`. NaN for `v <= 0` (outside the model's domain), which
+    /// Eq. (9): `f(v, V)` and `∂f/∂v`. NaN for `v <= 0` (outside the model's domain), which
     /// makes the solver's Newton iteration fail and the step be retried smaller.
     #[inline]
     pub fn force(&self, v: f64) -> (f64, f64) {
@@ -57,7 +58,7 @@ impl Tape {
         (sa, ca, len, -self.l * sa / len)
     }
 
-    /// Eqs. (4)–(7).
+    /// Eqs. (4)–(6) and (8).
     #[inline]
     pub fn rhs(&self, y: &[f64], dy: &mut [f64]) {
         let (alpha, omega, u, v) = (y[0], y[1], y[2], y[3]);
