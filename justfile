@@ -9,7 +9,8 @@ test:
     cargo test --workspace --profile ci
     cargo run --profile ci --quiet -- check
 
-# Long convergence runs kept out of CI (#[ignore]).
+# Long convergence runs kept out of CI (#[ignore]d; crates/lyapunov/tests/long_convergence.rs):
+# the Lorenz spectrum and the tape's λ1 against published values. About 4 minutes on 2 cores.
 test-long:
     cargo test --workspace --profile ci -- --ignored --nocapture
 
