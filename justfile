@@ -10,11 +10,13 @@ test:
     cargo run --profile ci --quiet -- check
 
 # Long convergence runs kept out of CI (#[ignore]d; crates/lyapunov/tests/long_convergence.rs):
-# the Lorenz spectrum and the tape's λ1 against published values. About 4 minutes on 2 cores.
+# the Lorenz spectrum and the tape's λ1 against published values. About 4 minutes on 2 cores;
+# no cluster needed (the Slurm test is not built without its feature).
 test-long:
     cargo test --workspace --profile ci -- --ignored --nocapture
 
-# The Slurm test of CI (as root: installs Slurm and munge, starts a throw-away cluster).
+# The Slurm test of CI (as root: installs Slurm and munge, starts a throw-away cluster, runs
+# tests/slurm.rs with the feature slurm-test).
 test-slurm:
     bash tests/slurm/ci.sh
 
@@ -22,6 +24,7 @@ test-slurm:
 lint:
     cargo fmt --all -- --check
     cargo clippy --workspace --all-targets -- -D warnings
+    cargo clippy --workspace --all-targets --features slurm-test -- -D warnings
 
 # Benchmarks; figures go to BENCHMARKS.md by hand, with the machine.
 bench:

@@ -2,22 +2,23 @@
 //! cluster on localhost (started by `tests/slurm/cluster.sh`, torn down by PID when the test
 //! ends, also on failure).
 //!
-//! Ignored by default: it needs root and Debian's slurmctld, slurmd, slurm-client and munge.
-//! CI runs it with `bash tests/slurm/ci.sh` (installs the packages, then
-//! `PEEL_SLURM_TEST=1 cargo test --profile ci --test slurm -- --ignored --nocapture`);
-//! without `PEEL_SLURM_TEST=1` it returns at once, so that `cargo test -- --ignored` (the
-//! long runs of `just test-long`) does not need a cluster. `PEEL_SLURM_TEST_REAL=0` leaves
-//! out the real-classifier comparison.
+//! Needs root and Debian's slurmctld, slurmd, slurm-client and munge, so it is built only with
+//! the feature `slurm-test`: `bash tests/slurm/ci.sh` (CI, `just test-slurm`) installs the
+//! packages and runs `cargo test --profile ci --features slurm-test --test slurm`. Without the
+//! feature `cargo test` and `cargo test -- --ignored` (`just test-long`) neither build nor
+//! list it. `PEEL_SLURM_TEST_REAL=0` leaves out the real-classifier comparison, the slow part.
 //!
-//! 1. The quick sweep (`sweeps/quick.json`) as a 4-task array submitted by
-//!    `peel slurm --submit` (so the generated scripts are what runs), the merge as the
-//!    dependent job; the merged `points.jsonl` must equal a single-machine run point for
-//!    point (`wall_s` aside). Both runs use the fake classifier (`--fake-classify-ms`), and
-//!    then the same again with the real classifier.
-//! 2. One task cancelled mid-run (`scancel JOB_I`): the merge job is cancelled with it
-//!    (afterok), `peel merge` reports the missing points and exits 1, rerunning that task
-//!    (`sbatch --array=I sweep.sbatch`) resumes its shard, and merging again gives the
-//!    single-machine result.
+//! What it checks:
+//!
+//! - The quick sweep (`sweeps/quick.json`) as a 4-task array submitted by
+//!   `peel slurm --submit` (so the generated scripts are what runs), the merge as the
+//!   dependent job; the merged `points.jsonl` must equal a single-machine run point for
+//!   point (`wall_s` aside). Both runs use the fake classifier (`--fake-classify-ms`), and
+//!   then the same again with the real classifier.
+//! - One task cancelled mid-run (`scancel JOB_I`): the merge job is cancelled with it
+//!   (afterok), `peel merge` reports the missing points and exits 1, rerunning that task
+//!   (`sbatch --array=I sweep.sbatch`) resumes its shard, and merging again gives the
+//!   single-machine result.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -27,7 +28,7 @@ use std::time::{Duration, Instant};
 use peel_sweep::{Shard, SweepDefinition};
 
 mod common;
-use common::PEEL;
+use common::{peel, PEEL};
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 /// Per point, for the fake classifier.
 const FAKE_MS: &str = "200";
@@ -141,16 +142,6 @@ fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
 
-fn peel(args: &[&str]) -> Output {
-    Command::new(PEEL)
-        .args(args)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT")
-        .stdin(Stdio::null())
-        .output()
-        .expect("run peel")
-}
-
 /// The lines of `dir/points.jsonl` with `wall_s` zeroed.
 fn points(dir: &Path) -> Vec<String> {
     common::lines_without_timing(&dir.join("points.jsonl"))
@@ -206,11 +197,7 @@ impl Single {
     fn spawn(def: &str, out: &Path, extra: &[&str]) -> Single {
         let mut args = vec!["sweep", def, "--out", out.to_str().unwrap(), "--quiet"];
         args.extend_from_slice(extra);
-        let child = Command::new(PEEL)
-            .args(&args)
-            .env_remove("SLURM_ARRAY_TASK_ID")
-            .env_remove("SLURM_ARRAY_TASK_COUNT")
-            .stdin(Stdio::null())
+        let child = common::cmd(&args)
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
@@ -256,48 +243,43 @@ fn check_completed(c: &Cluster, out: &Path, array: &str, merge: &str) {
     }
 }
 
-#[test]
-#[ignore = "needs root and Slurm: run by tests/slurm/ci.sh"]
-fn slurm_array_sweep_merges_to_the_single_machine_result() {
-    if std::env::var("PEEL_SLURM_TEST").as_deref() != Ok("1") {
-        eprintln!("slurm test: skipped without PEEL_SLURM_TEST=1 (run tests/slurm/ci.sh)");
-        return;
-    }
-    let t0 = Instant::now();
-    let mut timings: Vec<(String, Duration)> = Vec::new();
-    let mut lap = {
-        let mut last = Instant::now();
-        move |what: &str, timings: &mut Vec<(String, Duration)>| {
-            let now = Instant::now();
-            timings.push((what.to_string(), now - last));
-            eprintln!("slurm test: {what}: {:.1?}", now - last);
-            last = now;
+/// Wall time per phase, printed at the end (where the test's minutes go).
+struct Laps {
+    start: Instant,
+    last: Instant,
+    timings: Vec<(String, Duration)>,
+}
+
+impl Laps {
+    fn new() -> Laps {
+        let now = Instant::now();
+        Laps {
+            start: now,
+            last: now,
+            timings: Vec::new(),
         }
-    };
-    let work = Path::new(env!("CARGO_TARGET_TMPDIR")).join("slurm-test");
-    let _ = fs::remove_dir_all(&work);
-    fs::create_dir_all(&work).unwrap();
-    let quick = Path::new(ROOT).join("sweeps/quick.json");
-    let quick_s = quick.to_str().unwrap();
-    let def = SweepDefinition::from_file(&quick).unwrap();
-    assert_eq!(def.len(), 6);
+    }
 
-    let c = Cluster::start(&work.join("cluster"));
-    lap("cluster start", &mut timings);
+    fn lap(&mut self, what: &str) {
+        let now = Instant::now();
+        eprintln!("slurm test: {what}: {:.1?}", now - self.last);
+        self.timings.push((what.to_string(), now - self.last));
+        self.last = now;
+    }
 
-    // 1. Fake classifier: the array and the merge job against one machine.
-    let single = Single::spawn(
-        quick_s,
-        &work.join("single-fake"),
-        &["--fake-classify-ms", FAKE_MS],
-    );
-    let single_slow = Single::spawn(
-        quick_s,
-        &work.join("single-slow"),
-        &["--fake-classify-ms", SLOW_MS],
-    );
-    let out = work.join("array-fake");
-    let (array, merge) = submit(&c, quick_s, &out, &["--fake-classify-ms", FAKE_MS]);
+    fn print(&self) {
+        eprintln!("slurm test: timings");
+        for (what, d) in &self.timings {
+            eprintln!("  {what:<45} {:>6.1} s", d.as_secs_f64());
+        }
+        let total = self.start.elapsed().as_secs_f64();
+        eprintln!("  {:<45} {total:>6.1} s", "total");
+    }
+}
+
+/// The generated array script runs this binary on the shard of its task, with the options
+/// `peel slurm` was given.
+fn check_sweep_script(out: &Path) {
     let script = fs::read_to_string(out.join("slurm/sweep.sbatch")).unwrap();
     for want in [
         "#SBATCH --array=0-3",
@@ -308,67 +290,71 @@ fn slurm_array_sweep_merges_to_the_single_machine_result() {
     ] {
         assert!(script.contains(want), "{want:?} not in\n{script}");
     }
+}
+
+/// Submits the sweep `def` as a 4-task array with `extra` options into `out`, waits for the
+/// array and its merge job, and checks the merged result against `single`, the same sweep
+/// run on one machine alongside.
+fn array_matches_single_machine(
+    c: &Cluster,
+    def: &str,
+    out: &Path,
+    single: Single,
+    extra: &[&str],
+) {
+    let (array, merge) = submit(c, def, out, extra);
+    check_sweep_script(out);
     let waited = c.wait_gone(&[&array, &merge]);
     eprintln!("slurm test: array {array} and merge {merge} gone from squeue after {waited:.1?}");
     let reference = single.wait();
-    lap("array of 4 + merge job (fake classifier)", &mut timings);
-    check_completed(&c, &out, &array, &merge);
-    let merged = points(&out);
+    check_completed(c, out, &array, &merge);
+    let merged = points(out);
     assert_eq!(merged.len(), 6);
     assert_eq!(
         merged,
         points(&reference),
-        "merged = single machine, point for point"
+        "merged = single machine, point for point ({extra:?})"
     );
-    assert_eq!(counts(&out), counts(&reference));
+    assert_eq!(counts(out), counts(&reference));
+}
 
-    // 2. The real classifier, same comparison (PEEL_SLURM_TEST_REAL=0 skips it).
-    if std::env::var("PEEL_SLURM_TEST_REAL").as_deref() != Ok("0") {
-        let out_real = work.join("array-real");
-        let (array, merge) = submit(&c, quick_s, &out_real, &[]);
-        let single_real = Single::spawn(quick_s, &work.join("single-real"), &[]);
-        c.wait_gone(&[&array, &merge]);
-        let reference_real = single_real.wait();
-        lap(
-            "array of 4 + merge job, and single-machine run (real classifier)",
-            &mut timings,
-        );
-        check_completed(&c, &out_real, &array, &merge);
-        assert_eq!(
-            points(&out_real),
-            points(&reference_real),
-            "merged = single machine (real classifier)"
-        );
-        assert_eq!(counts(&out_real), counts(&reference_real));
-    }
-
-    // 3. A task cancelled after its first point.
-
-    let victim = (0..4)
+/// A shard of the quick sweep with at least two points, so that its task can be cancelled
+/// between them.
+fn victim_shard(def: &SweepDefinition) -> Shard {
+    (0..4)
         .map(|i| Shard::new(i, 4).unwrap())
-        .find(|&s| peel_sweep::shard::shard_points(&def, s).len() >= 2)
-        .expect("a shard of 2 points");
-    let out = work.join("array-cancelled");
-    let (array, merge) = submit(&c, quick_s, &out, &["--fake-classify-ms", SLOW_MS]);
-    let shard_file = out.join(victim.points_file());
+        .find(|&s| peel_sweep::shard::shard_points(def, s).len() >= 2)
+        .expect("a shard of 2 points")
+}
+
+/// Waits until `file` holds at least one line (a finished point).
+fn wait_for_first_point(file: &Path, shard: Shard) {
     let start = Instant::now();
-    while fs::read_to_string(&shard_file)
+    while fs::read_to_string(file)
         .map(|t| t.lines().count())
         .unwrap_or(0)
         < 1
     {
         assert!(
             start.elapsed() < TIMEOUT,
-            "shard {victim} never wrote a point"
+            "shard {shard} never wrote a point"
         );
         std::thread::sleep(Duration::from_millis(20));
     }
-    let task = format!("{array}_{}", victim.index);
-    let o = c.run("scancel", &[&task]);
-    assert!(o.status.success(), "scancel {task}: {}", text(&o.stderr));
-    c.wait_gone(&[&array, &merge]);
-    lap("array with a cancelled task", &mut timings);
-    let tasks = c.states(&array);
+}
+
+/// After `scancel` of the victim's task: the other tasks completed, the victim and the merge
+/// job were cancelled (afterok), and `peel merge` lists the victim's missing points, exits 1
+/// and writes the points it has. Returns how many points the victim had finished.
+fn check_cancelled(
+    c: &Cluster,
+    out: &Path,
+    array: &str,
+    merge: &str,
+    victim: Shard,
+    size: usize,
+) -> usize {
+    let tasks = c.states(array);
     for (id, state) in &tasks {
         let want = if *id == victim.index.to_string() {
             "CANCELLED"
@@ -378,12 +364,14 @@ fn slurm_array_sweep_merges_to_the_single_machine_result() {
         assert_eq!(state, want, "task {id}: {tasks:?}");
     }
     assert_eq!(
-        c.states(&merge),
+        c.states(merge),
         vec![(String::new(), "CANCELLED".into())],
         "the merge never runs after a failed task"
     );
-    let done = fs::read_to_string(&shard_file).unwrap().lines().count();
-    let size = peel_sweep::shard::shard_points(&def, victim).len();
+    let done = fs::read_to_string(out.join(victim.points_file()))
+        .unwrap()
+        .lines()
+        .count();
     assert!(done < size, "cancelled after {done} of {size} points");
     let o = peel(&["merge", out.to_str().unwrap()]);
     let err = text(&o.stderr);
@@ -406,12 +394,16 @@ fn slurm_array_sweep_merges_to_the_single_machine_result() {
         "{err}"
     );
     assert_eq!(
-        points(&out).len(),
+        points(out).len(),
         6 - missing,
         "the points it has are written"
     );
+    done
+}
 
-    // Rerun that one task with the generated script: it resumes its shard.
+/// Reruns the victim's task with the generated script: it resumes its shard from the `done`
+/// points it had, and merging again succeeds.
+fn rerun_and_merge(c: &Cluster, out: &Path, victim: Shard, done: usize, size: usize) {
     let o = c.run(
         "sbatch",
         &[
@@ -440,19 +432,57 @@ fn slurm_array_sweep_merges_to_the_single_machine_result() {
     );
     let o = peel(&["merge", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    lap("rerun of the cancelled task and merge", &mut timings);
-    let reference_slow = single_slow.wait();
+}
+
+#[test]
+fn slurm_array_sweep_merges_to_the_single_machine_result() {
+    let mut laps = Laps::new();
+    let work = Path::new(env!("CARGO_TARGET_TMPDIR")).join("slurm-test");
+    let _ = fs::remove_dir_all(&work);
+    fs::create_dir_all(&work).unwrap();
+    let quick = Path::new(ROOT).join("sweeps/quick.json");
+    let quick_s = quick.to_str().unwrap();
+    let def = SweepDefinition::from_file(&quick).unwrap();
+    assert_eq!(def.len(), 6);
+
+    let c = Cluster::start(&work.join("cluster"));
+    laps.lap("cluster start");
+
+    // The single-machine references of the fake-classifier runs start now and run while
+    // the arrays do.
+    let fake = ["--fake-classify-ms", FAKE_MS];
+    let slow = ["--fake-classify-ms", SLOW_MS];
+    let single = Single::spawn(quick_s, &work.join("single-fake"), &fake);
+    let single_slow = Single::spawn(quick_s, &work.join("single-slow"), &slow);
+    array_matches_single_machine(&c, quick_s, &work.join("array-fake"), single, &fake);
+    laps.lap("array of 4 + merge job (fake classifier)");
+
+    if std::env::var("PEEL_SLURM_TEST_REAL").as_deref() != Ok("0") {
+        let single_real = Single::spawn(quick_s, &work.join("single-real"), &[]);
+        array_matches_single_machine(&c, quick_s, &work.join("array-real"), single_real, &[]);
+        laps.lap("array of 4 + merge job, and single-machine run (real classifier)");
+    }
+
+    let victim = victim_shard(&def);
+    let size = peel_sweep::shard::shard_points(&def, victim).len();
+    let out = work.join("array-cancelled");
+    let (array, merge) = submit(&c, quick_s, &out, &slow);
+    wait_for_first_point(&out.join(victim.points_file()), victim);
+    let task = format!("{array}_{}", victim.index);
+    let o = c.run("scancel", &[&task]);
+    assert!(o.status.success(), "scancel {task}: {}", text(&o.stderr));
+    c.wait_gone(&[&array, &merge]);
+    laps.lap("array with a cancelled task");
+    let done = check_cancelled(&c, &out, &array, &merge, victim, size);
+    rerun_and_merge(&c, &out, victim, done, size);
+    laps.lap("rerun of the cancelled task and merge");
     assert_eq!(
         points(&out),
-        points(&reference_slow),
+        points(&single_slow.wait()),
         "complete after the rerun"
     );
 
     drop(c);
-    lap("cluster stop", &mut timings);
-    eprintln!("slurm test: timings");
-    for (what, d) in &timings {
-        eprintln!("  {what:<45} {:>6.1} s", d.as_secs_f64());
-    }
-    eprintln!("  {:<45} {:>6.1} s", "total", t0.elapsed().as_secs_f64());
+    laps.lap("cluster stop");
+    laps.print();
 }

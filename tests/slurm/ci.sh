@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The Slurm test as CI runs it (from .ci/run, as root): installs Debian's Slurm and munge if
-# they are missing, then runs the ignored test tests/slurm.rs, which starts a single-node
+# they are missing, then builds and runs tests/slurm.rs (only built with the feature
+# slurm-test, so plain `cargo test` never sees it), which starts a single-node
 # cluster on localhost with tests/slurm/cluster.sh, submits the quick sweep as a 4-task
 # array through `peel slurm --submit`, merges, compares with a single-machine run, cancels a
 # task and reruns it, and stops the cluster by PID.
@@ -24,5 +25,5 @@ else
     echo "tests/slurm/ci.sh: ${packages[*]} already installed"
 fi
 installed=$SECONDS
-PEEL_SLURM_TEST=1 cargo test --profile ci --test slurm -- --ignored --nocapture
+cargo test --profile ci --features slurm-test --test slurm -- --nocapture
 echo "tests/slurm/ci.sh: install $((installed - start)) s, test $((SECONDS - installed)) s"
