@@ -10,7 +10,7 @@ test:
     cargo run --profile ci --quiet -- check
 
 # Long convergence runs kept out of CI (#[ignore]d; crates/lyapunov/tests/long_convergence.rs):
-# the Lorenz spectrum and the tape's λ1 against published values. About 4 minutes on 2 cores;
+# the Lorenz spectrum and the tape's λ1 against published values. About 5 minutes on 2 cores;
 # no cluster needed (the Slurm test is not built without its feature).
 test-long:
     cargo test --workspace --profile ci -- --ignored --nocapture
