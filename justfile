@@ -9,11 +9,14 @@ test:
     cargo test --workspace --profile ci
     cargo run --profile ci --quiet -- check
 
-# Long convergence runs kept out of CI (#[ignore]).
+# Long convergence runs kept out of CI (#[ignore]d; crates/lyapunov/tests/long_convergence.rs):
+# the Lorenz spectrum and the tape's λ1 against published values. About 5 minutes on 2 cores;
+# no cluster needed (the Slurm test is not built without its feature).
 test-long:
     cargo test --workspace --profile ci -- --ignored --nocapture
 
-# The Slurm test of CI (as root: installs Slurm and munge, starts a throw-away cluster).
+# The Slurm test of CI (as root: installs Slurm and munge, starts a throw-away cluster, runs
+# tests/slurm.rs with the feature slurm-test).
 test-slurm:
     bash tests/slurm/ci.sh
 
@@ -21,6 +24,7 @@ test-slurm:
 lint:
     cargo fmt --all -- --check
     cargo clippy --workspace --all-targets -- -D warnings
+    cargo clippy --workspace --all-targets --features slurm-test -- -D warnings
 
 # Benchmarks; figures go to BENCHMARKS.md by hand, with the machine.
 bench:
@@ -42,7 +46,7 @@ sweep-paper:
 paper-figures:
     cargo run --release -- plot paper --out results/paper
 
-# Peel against SciPy, numba/numbalsoda and diffsol (issue 6): venv + peer crate + all runs;
+# Peel against SciPy, numba/numbalsoda and diffsol: venv + peer crate + all runs;
 # writes target/peers/results.json and the "Peers" section of BENCHMARKS.md. About 8 min.
 bench-peers:
     bash bench/peers/run.sh
