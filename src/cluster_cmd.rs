@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use anyhow::{bail, Context, Result};
-use peel_sweep::runner::{self, POINTS_FILE, SUMMARY_FILE, SWEEP_FILE};
 use peel_sweep::shard::{self, MAX_SHARDS};
+use peel_sweep::store::{self, POINTS_FILE, SUMMARY_FILE, SWEEP_FILE};
 use peel_sweep::{diagram, Shard, SweepDefinition, SweepError};
 
 use crate::cli::{MergeArgs, SlurmArgs};
@@ -289,7 +289,7 @@ pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
 
     // Refuse now what every task would refuse: another sweep, another partition.
     if out_dir.join(SWEEP_FILE).exists() {
-        let sf = runner::read_sweep_file(&out_dir).map_err(sweep_err)?;
+        let sf = store::read_sweep_file(&out_dir).map_err(sweep_err)?;
         if sf.fingerprint != def.fingerprint() {
             return Err(sweep_err(SweepError::Changed {
                 dir: out_dir,

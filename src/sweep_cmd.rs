@@ -11,6 +11,7 @@ use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use peel_model::Params;
 use peel_sweep::runner::{self, RunOptions};
+use peel_sweep::store;
 use peel_sweep::{
     diagram, Class, ClassifierSettings, PointResult, Progress, SweepDefinition, SweepError,
     SweepSummary,
@@ -322,8 +323,8 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         summary.resumed,
         summary.threads,
         fmt_duration(summary.wall_s_run),
-        out_dir.join(runner::POINTS_FILE).display(),
-        out_dir.join(runner::SUMMARY_FILE).display(),
+        out_dir.join(store::POINTS_FILE).display(),
+        out_dir.join(store::SUMMARY_FILE).display(),
         files.svg.display(),
         files.png.display()
     );
@@ -433,8 +434,8 @@ pub fn diagram(a: DiagramArgs) -> Result<ExitCode> {
         return Err(usage(format!("{}: not a directory", dir.display())));
     }
     let files = diagram::draw_dir(&dir).map_err(sweep_err)?;
-    let points = runner::read_points(&dir.join(runner::POINTS_FILE)).map_err(sweep_err)?;
-    let sf = runner::read_sweep_file(&dir).ok();
+    let points = store::read_points(&dir.join(store::POINTS_FILE)).map_err(sweep_err)?;
+    let sf = store::read_sweep_file(&dir).ok();
     let name = sf
         .as_ref()
         .and_then(|s| {

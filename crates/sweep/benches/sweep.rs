@@ -22,6 +22,7 @@
 
 use cpu_time::ProcessTime;
 use peel_sweep::runner::{self, RunOptions};
+use peel_sweep::store;
 use peel_sweep::{Class, PointResult, SweepDefinition};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -90,8 +91,8 @@ fn run_once(def: &SweepDefinition, threads: usize, dir: &Path) -> Run {
     let steal = steal_s() - steal0;
     let load_after = loadavg();
     let mut points =
-        runner::read_points(&dir.join(runner::POINTS_FILE)).expect("points.jsonl reads back");
-    runner::sort_points(&mut points);
+        store::read_points(&dir.join(store::POINTS_FILE)).expect("points.jsonl reads back");
+    store::sort_points(&mut points);
     Run {
         threads,
         wall,

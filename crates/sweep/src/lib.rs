@@ -2,26 +2,37 @@
 //!
 //! - [`classify()`]: one point → [`PointResult`] with its [`Class`] and evidence.
 //! - [`definition`]: [`SweepDefinition`], read from a JSON file; its points and fingerprint.
+//! - [`store`]: the results directory (`sweep.json`, the points files, atomic rewrites,
+//!   resume with a torn last line tolerated).
 //! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
 //!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
-//! - [`shard`]: a deterministic, cost-balanced partition of a sweep into shards (one per
-//!   machine or Slurm array task), and [`shard::merge`] of their results.
+//! - [`summary`]: [`SweepSummary`] (`summary.json`) and [`ClassCounts`].
+//! - [`shard`]: a deterministic, cost-balanced partition of a sweep into [`Shard`]s (one per
+//!   machine or Slurm array task), and [`merge()`] of their results ([`MergeReport`]).
 //! - [`diagram`]: the phase diagram (`phase-diagram.svg`, `.png`), one panel per V.
 //! - [`figures`]: trajectories sampled for plotting and the paper's figures (`peel plot`).
 //! - [`SweepError`]: the crate's one error type.
+//!
+//! Within the crate a module uses only those below it: `store` the definition, results and
+//! summary; `shard` the store; `merge` the shards and the store; `runner` all of them.
 
 mod classify;
 pub mod definition;
 pub mod diagram;
 mod error;
 pub mod figures;
+pub mod merge;
 mod result;
 pub mod runner;
 pub mod shard;
+pub mod store;
+pub mod summary;
 
 pub use classify::{classify, ClassifierSettings};
 pub use definition::{Axes, Axis, Range, SweepDefinition};
 pub use error::SweepError;
+pub use merge::{merge, MergeReport};
 pub use result::{Class, PointResult};
-pub use runner::{run, run_with, ClassCounts, Progress, RunOptions, SweepSummary};
-pub use shard::{merge, MergeReport, Shard};
+pub use runner::{run, run_with, Progress, RunOptions};
+pub use shard::Shard;
+pub use summary::{ClassCounts, SweepSummary};

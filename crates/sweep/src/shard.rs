@@ -1,4 +1,6 @@
-//! Sharding a sweep over many machines (e.g. a Slurm job array), and merging the shards.
+//! Sharding a sweep over many machines (e.g. a Slurm job array): the partition and the
+//! files that say which partition a shard's points belong to. [`crate::merge()`] combines
+//! the shards.
 //!
 //! # The partition
 //!
@@ -18,41 +20,22 @@
 //!   file hard-linked into place, so shards starting together never see a partial file;
 //!   an identical existing file is accepted, a different one refused).
 //! - `points.<I>.jsonl`: shard `I`'s results, with the append-and-flush and resume of
-//!   `points.jsonl` (see [`crate::runner`]); sorted when the shard finishes.
+//!   `points.jsonl` (see [`crate::store`]); sorted when the shard finishes.
 //! - `shard.<I>.json`: [`ShardFile`], which sweep (fingerprint) and which partition (`N`)
 //!   `points.<I>.jsonl` belongs to. A shard rerun with a different `N` or definition into
 //!   the same directory is refused.
 //!
-//! A shard writes neither `summary.json` nor the diagram: [`merge`] does, from all shards.
-//!
-//! # Merging
-//!
-//! [`merge`] reads `sweep.json`, every `points.<I>.jsonl` with its `shard.<I>.json` (and
-//! `points.jsonl` if there is one, e.g. from an earlier merge), and:
-//!
-//! - refuses a shard whose `shard.<I>.json` is missing or has another fingerprint
-//!   ([`SweepError::ForeignShard`]), and a record of a point that is not in the sweep;
-//! - keeps one copy of a point found twice with the same result (`wall_s` aside) and
-//!   reports a point found twice with different results as a conflict (nothing is written
-//!   then);
-//! - writes `points.jsonl` (sorted by (V, I, m), the bytes a single-machine run writes,
-//!   `wall_s` aside) and `summary.json` from the points it has, and lists the missing
-//!   points with the shard each belongs to, so that rerunning those shards and merging again
-//!   completes the sweep.
+//! A shard writes neither `summary.json` nor the diagram: the merge does, from all shards.
 
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::path::Path;
 
 use peel_model::Params;
 use serde::{Deserialize, Serialize};
 
-use crate::runner::{
-    self, read_sweep_file, write_atomic, write_sorted_points, write_summary, POINTS_FILE,
-    SWEEP_FILE,
-};
-use crate::{PointResult, SweepDefinition, SweepError, SweepSummary};
+use crate::store::{read_json_file, write_atomic};
+use crate::{SweepDefinition, SweepError};
 
 /// Shard `index` of `count` (0-based), written `I/N`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -199,7 +182,7 @@ pub struct ShardFile {
 
 /// Reads `shard.<index>.json` of `dir`.
 pub fn read_shard_file(dir: &Path, index: usize) -> Result<ShardFile, SweepError> {
-    crate::runner::read_json_file(dir.join(format!("shard.{index}.json")))
+    read_json_file(dir.join(format!("shard.{index}.json")))
 }
 
 /// Checks `shard.<I>.json` against this run (same fingerprint, same `N`), or writes it.
@@ -314,296 +297,6 @@ pub fn existing_shard_counts(
         counts.insert(sf.shards);
     }
     Ok(counts)
-}
-
-/// One input of a merge.
-#[derive(Debug, Clone)]
-pub struct MergeSource {
-    pub path: PathBuf,
-    /// The shard, for a `points.<I>.jsonl` (`None` for `points.jsonl`).
-    pub shard: Option<Shard>,
-    /// Records read.
-    pub records: usize,
-    /// Whether a torn last line (a task killed while writing) was skipped.
-    pub torn: bool,
-}
-
-/// A point found twice with different results.
-#[derive(Debug, Clone)]
-pub struct Conflict {
-    pub inertia: f64,
-    pub mass: f64,
-    pub velocity: f64,
-    /// The two files it was found in.
-    pub first: PathBuf,
-    pub second: PathBuf,
-}
-
-/// A point of the sweep that no shard has.
-#[derive(Debug, Clone)]
-pub struct Missing {
-    pub inertia: f64,
-    pub mass: f64,
-    pub velocity: f64,
-    /// The shard it belongs to (when the shards agree on `N`).
-    pub shard: Option<Shard>,
-}
-
-/// What [`merge`] found and did.
-#[derive(Debug, Clone)]
-pub struct MergeReport {
-    pub dir: PathBuf,
-    pub name: String,
-    pub fingerprint: String,
-    /// Points of the definition.
-    pub total: usize,
-    /// The files read, `points.jsonl` (if any) first, then the shards by index.
-    pub sources: Vec<MergeSource>,
-    /// The `N`s the shards were run with (one, normally).
-    pub shard_counts: BTreeSet<usize>,
-    /// Points found more than once in the shards with the same result (kept once; a
-    /// `points.jsonl` repeating the shards, as after an earlier merge, is not counted).
-    pub duplicates: usize,
-    /// Points found more than once with different results: nothing is written.
-    pub conflicts: Vec<Conflict>,
-    /// Points of the sweep that no file has, in the order of the definition.
-    pub missing: Vec<Missing>,
-    /// Shards `0..N` that have neither a `points.<I>.jsonl` nor a `shard.<I>.json` (for a
-    /// single `N`).
-    pub absent_shards: Vec<Shard>,
-    /// The summary written (`None` when nothing was written, i.e. on conflicts).
-    pub summary: Option<SweepSummary>,
-}
-
-impl MergeReport {
-    /// Every point present once, no conflicts.
-    pub fn complete(&self) -> bool {
-        self.missing.is_empty() && self.conflicts.is_empty()
-    }
-
-    /// The shards the missing points belong to, ascending.
-    pub fn shards_to_rerun(&self) -> Vec<Shard> {
-        let set: BTreeSet<Shard> = self.missing.iter().filter_map(|m| m.shard).collect();
-        set.into_iter().collect()
-    }
-}
-
-/// Merges the shards of `dir` into `points.jsonl` and `summary.json` (see the module docs).
-///
-/// Errors: no `sweep.json` or no points at all, a shard of another sweep, a record of a
-/// point outside the sweep, unreadable files. Missing points and conflicts are not errors:
-/// they are in the report ([`MergeReport::complete`]).
-pub fn merge(dir: &Path) -> Result<MergeReport, SweepError> {
-    let start = Instant::now();
-    if !dir.is_dir() {
-        return Err(SweepError::Read {
-            path: dir.to_path_buf(),
-            source: std::io::Error::new(std::io::ErrorKind::NotFound, "not a directory"),
-        });
-    }
-    let sweep_path = dir.join(SWEEP_FILE);
-    let sf = read_sweep_file(dir)?;
-    let def = SweepDefinition::from_json_str(&sf.definition.to_string(), &sweep_path)?;
-    let fingerprint = sf.fingerprint.clone();
-    if def.fingerprint() != fingerprint {
-        return Err(SweepError::Corrupt {
-            path: sweep_path,
-            line: 1,
-            message: format!(
-                "its definition has fingerprint {}, the file says {fingerprint} (written by \
-                 another version of peel?)",
-                def.fingerprint()
-            ),
-        });
-    }
-    let all = def.points();
-    let index: HashMap<(u64, u64, u64), usize> = all
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            (
-                (p.velocity.to_bits(), p.inertia.to_bits(), p.mass.to_bits()),
-                i,
-            )
-        })
-        .collect();
-
-    // The inputs: points.jsonl (an earlier merge or a single-machine run into the same
-    // directory), then the shards.
-    let mut inputs: Vec<(PathBuf, Option<Shard>)> = Vec::new();
-    if dir.join(POINTS_FILE).exists() {
-        inputs.push((dir.join(POINTS_FILE), None));
-    }
-    let mut shard_counts = BTreeSet::new();
-    let indices = shard_indices(dir)?;
-    for &i in &indices {
-        let points_path = dir.join(format!("points.{i}.jsonl"));
-        let meta = match read_shard_file(dir, i) {
-            Ok(m) => m,
-            Err(SweepError::Read { .. }) => {
-                return Err(SweepError::ShardConflict {
-                    path: points_path,
-                    message: format!(
-                        "has no shard.{i}.json: cannot tell which sweep it belongs to; \
-                         refusing to merge it"
-                    ),
-                })
-            }
-            Err(e) => return Err(e),
-        };
-        if meta.fingerprint != fingerprint {
-            return Err(SweepError::ForeignShard {
-                path: points_path,
-                found: meta.fingerprint,
-                expected: fingerprint,
-            });
-        }
-        let shard = Shard::new(meta.shard, meta.shards).map_err(|m| SweepError::Corrupt {
-            path: dir.join(format!("shard.{i}.json")),
-            line: 1,
-            message: m,
-        })?;
-        if shard.index != i {
-            return Err(SweepError::Corrupt {
-                path: dir.join(format!("shard.{i}.json")),
-                line: 1,
-                message: format!("says it is shard {shard}"),
-            });
-        }
-        shard_counts.insert(shard.count);
-        inputs.push((points_path, Some(shard)));
-    }
-
-    let mut sources = Vec::new();
-    let mut found: Vec<Option<(PointResult, usize)>> = vec![None; all.len()];
-    let mut duplicates = 0;
-    let mut conflicts = Vec::new();
-    for (path, shard) in inputs {
-        let (records, torn) = if path.exists() {
-            runner::read_points_checked(&path)?
-        } else {
-            (vec![], false)
-        };
-        let n = records.len();
-        for (line, r) in records.into_iter().enumerate() {
-            let key = (r.velocity.to_bits(), r.inertia.to_bits(), r.mass.to_bits());
-            let Some(&i) = index.get(&key) else {
-                return Err(SweepError::Corrupt {
-                    path: path.clone(),
-                    line: line + 1,
-                    message: format!(
-                        "point (I = {}, m = {}, V = {}) is not in the sweep of {}",
-                        r.inertia,
-                        r.mass,
-                        r.velocity,
-                        sweep_path.display()
-                    ),
-                });
-            };
-            match &found[i] {
-                None => found[i] = Some((r, sources.len())),
-                Some((prev, src)) => {
-                    let first = sources.get(*src).map(|s: &MergeSource| (&s.path, s.shard));
-                    if prev.without_timing() == r.without_timing() {
-                        // points.jsonl repeating the shards (an earlier merge) is expected.
-                        let from_merge = first.map_or(shard.is_none(), |(_, s)| s.is_none());
-                        if !from_merge {
-                            duplicates += 1;
-                        }
-                    } else {
-                        conflicts.push(Conflict {
-                            inertia: r.inertia,
-                            mass: r.mass,
-                            velocity: r.velocity,
-                            first: first.map_or_else(|| path.clone(), |(p, _)| p.clone()),
-                            second: path.clone(),
-                        });
-                    }
-                }
-            }
-        }
-        sources.push(MergeSource {
-            path,
-            shard,
-            records: n,
-            torn,
-        });
-    }
-
-    let single_n = (shard_counts.len() == 1).then(|| *shard_counts.iter().next().unwrap());
-    let owner = single_n.map(|n| assign(&all, n));
-    let missing: Vec<Missing> = all
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| found[*i].is_none())
-        .map(|(i, p)| Missing {
-            inertia: p.inertia,
-            mass: p.mass,
-            velocity: p.velocity,
-            shard: match (&owner, single_n) {
-                (Some(o), Some(n)) => Some(Shard {
-                    index: o[i],
-                    count: n,
-                }),
-                _ => None,
-            },
-        })
-        .collect();
-    let absent_shards = match single_n {
-        Some(n) => (0..n)
-            .filter(|i| !indices.contains(i))
-            .map(|i| Shard { index: i, count: n })
-            .collect(),
-        None => vec![],
-    };
-    let mut report = MergeReport {
-        dir: dir.to_path_buf(),
-        name: def.name.clone(),
-        fingerprint: fingerprint.clone(),
-        total: all.len(),
-        sources,
-        shard_counts,
-        duplicates,
-        conflicts,
-        missing,
-        absent_shards,
-        summary: None,
-    };
-    if !report.conflicts.is_empty() {
-        return Ok(report);
-    }
-    let mut results: Vec<PointResult> = found.into_iter().flatten().map(|(r, _)| r).collect();
-    if results.is_empty() {
-        return Err(SweepError::NoPoints {
-            path: dir.to_path_buf(),
-        });
-    }
-    write_sorted_points(&dir.join(POINTS_FILE), &mut results)?;
-    let mut summary = SweepSummary::from_points(&def.name, &fingerprint, &results);
-    summary.merge = Some(MergeInfo {
-        shards: report.shard_counts.iter().copied().collect(),
-        files: report.sources.len(),
-        missing: report.missing.len(),
-        duplicates: report.duplicates,
-    });
-    summary.wall_s_run = start.elapsed().as_secs_f64();
-    summary.out_dir = dir.to_path_buf();
-    write_summary(dir, &summary)?;
-    report.summary = Some(summary);
-    Ok(report)
-}
-
-/// What a merged `summary.json` adds (its `merge` key).
-#[derive(Debug, Clone, Serialize)]
-pub struct MergeInfo {
-    /// The `N`s the shards were run with.
-    pub shards: Vec<usize>,
-    /// Files merged (shards, and `points.jsonl` if there was one).
-    pub files: usize,
-    /// Points of the sweep that were not found.
-    pub missing: usize,
-    /// Points found more than once (kept once).
-    pub duplicates: usize,
 }
 
 /// Counts per shard of a partition: for tests and for `peel slurm` to report the balance.

@@ -8,7 +8,7 @@ use std::sync::Mutex;
 use std::time::Duration;
 
 use peel_model::Params;
-use peel_sweep::runner::{read_points, read_sweep_file, POINTS_FILE, SUMMARY_FILE};
+use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE, SUMMARY_FILE};
 use peel_sweep::{
     diagram, run_with, Class, ClassifierSettings, PointResult, Progress, RunOptions,
     SweepDefinition, SweepError,
