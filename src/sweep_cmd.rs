@@ -48,12 +48,10 @@ fn threads_of(t: Option<usize>) -> Result<usize> {
 }
 
 fn settings_of(path: Option<&Path>) -> Result<ClassifierSettings> {
-    let Some(path) = path else {
-        return Ok(ClassifierSettings::default());
-    };
-    let text =
-        std::fs::read_to_string(path).map_err(|e| usage(format!("{}: {e}", path.display())))?;
-    serde_json::from_str(&text).map_err(|e| usage(format!("{}: {e}", path.display())))
+    match path {
+        Some(path) => ClassifierSettings::from_file(path).map_err(sweep_err),
+        None => Ok(ClassifierSettings::default()),
+    }
 }
 
 /// The test-only classifier behind the hidden `--fake-classify-ms N`: sleeps N ms, then

@@ -29,93 +29,20 @@
 use std::path::{Path, PathBuf};
 
 use peel_model::Params;
-use serde::ser::SerializeMap;
-use serde::{Serialize, Serializer};
-use serde_json::{Map, Value};
+use serde::Serialize;
+use serde_json::Value;
 
+use crate::axis::parse_axis;
+pub use crate::axis::{Axis, Range, MAX_AXIS_VALUES};
+use crate::fields::{field_err, no_unknown, object, parse_json, read_text, type_name};
+use crate::settings::parse_settings;
 use crate::{ClassifierSettings, SweepError};
 
-/// The most values one axis may have, and the most points a sweep may have.
-pub const MAX_AXIS_VALUES: u64 = 100_000;
+/// The most points a sweep may have.
 pub const MAX_POINTS: usize = 10_000_000;
 
 /// The three swept parameters, in the order of the `axes` object.
 const AXIS_NAMES: [&str; 3] = ["inertia", "mass", "velocity"];
-
-/// `count` values from `from` to `to`, both included.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Range {
-    pub from: f64,
-    pub to: f64,
-    pub count: u64,
-}
-
-/// The values of one swept parameter, as written in the definition.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Axis {
-    /// Explicit values.
-    List(Vec<f64>),
-    /// Logarithmically spaced values.
-    Log(Range),
-    /// Linearly spaced values.
-    Linear(Range),
-}
-
-impl Serialize for Axis {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        match self {
-            Axis::List(v) => v.serialize(s),
-            Axis::Log(r) | Axis::Linear(r) => {
-                let key = if matches!(self, Axis::Log(_)) {
-                    "log"
-                } else {
-                    "linear"
-                };
-                let mut m = s.serialize_map(Some(1))?;
-                m.serialize_entry(key, r)?;
-                m.end()
-            }
-        }
-    }
-}
-
-/// Rounds to 12 significant digits (through the decimal representation, so deterministic).
-fn round12(x: f64) -> f64 {
-    format!("{x:.11e}").parse().unwrap_or(x)
-}
-
-impl Axis {
-    /// The values, ascending, without duplicates (checked when the definition is read).
-    pub fn values(&self) -> Vec<f64> {
-        let mut v = match self {
-            Axis::List(v) => v.clone(),
-            Axis::Log(r) => spaced(r, |x| x.ln(), f64::exp),
-            Axis::Linear(r) => spaced(r, |x| x, |x| x),
-        };
-        v.sort_by(f64::total_cmp);
-        v
-    }
-}
-
-fn spaced(r: &Range, to_lin: impl Fn(f64) -> f64, from_lin: impl Fn(f64) -> f64) -> Vec<f64> {
-    if r.count <= 1 {
-        return vec![r.from];
-    }
-    let (a, b) = (to_lin(r.from), to_lin(r.to));
-    let last = r.count - 1;
-    (0..r.count)
-        .map(|i| {
-            if i == 0 {
-                r.from
-            } else if i == last {
-                r.to
-            } else {
-                let s = i as f64 / last as f64;
-                round12(from_lin(a + s * (b - a)))
-            }
-        })
-        .collect()
-}
 
 /// The `axes` of a definition.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -143,202 +70,6 @@ pub struct SweepDefinition {
     pub origin: PathBuf,
 }
 
-fn field_err(path: &Path, field: impl Into<String>, message: impl Into<String>) -> SweepError {
-    SweepError::Field {
-        path: path.to_path_buf(),
-        field: field.into(),
-        message: message.into(),
-    }
-}
-
-fn type_name(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "a list",
-        Value::Object(_) => "an object",
-    }
-}
-
-/// Checks that `obj` has only the keys in `allowed`.
-fn no_unknown(
-    path: &Path,
-    at: &str,
-    obj: &Map<String, Value>,
-    allowed: &[&str],
-) -> Result<(), SweepError> {
-    for k in obj.keys() {
-        if !allowed.contains(&k.as_str()) {
-            let field = if at.is_empty() {
-                k.clone()
-            } else {
-                format!("{at}.{k}")
-            };
-            return Err(field_err(
-                path,
-                field,
-                format!("unknown field; expected one of {}", allowed.join(", ")),
-            ));
-        }
-    }
-    Ok(())
-}
-
-fn object<'a>(
-    path: &Path,
-    field: &str,
-    v: &'a Value,
-) -> Result<&'a Map<String, Value>, SweepError> {
-    v.as_object().ok_or_else(|| {
-        field_err(
-            path,
-            field,
-            format!("expected an object, found {}", type_name(v)),
-        )
-    })
-}
-
-/// A finite number > 0.
-fn positive(path: &Path, field: &str, v: &Value) -> Result<f64, SweepError> {
-    let x = v.as_f64().ok_or_else(|| {
-        field_err(
-            path,
-            field,
-            format!("expected a number, found {}", type_name(v)),
-        )
-    })?;
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
-    } else {
-        Err(field_err(
-            path,
-            field,
-            format!("must be finite and > 0, got {x}"),
-        ))
-    }
-}
-
-fn parse_range(path: &Path, field: &str, v: &Value) -> Result<Range, SweepError> {
-    let obj = object(path, field, v)?;
-    no_unknown(path, field, obj, &["from", "to", "count"])?;
-    let get = |k: &str| {
-        obj.get(k)
-            .ok_or_else(|| field_err(path, format!("{field}.{k}"), "missing"))
-    };
-    let from = positive(path, &format!("{field}.from"), get("from")?)?;
-    let to = positive(path, &format!("{field}.to"), get("to")?)?;
-    let count_v = get("count")?;
-    let count_field = format!("{field}.count");
-    let count = count_v.as_u64().ok_or_else(|| {
-        field_err(
-            path,
-            &count_field,
-            format!("expected a positive integer, found {}", render(count_v)),
-        )
-    })?;
-    if count == 0 {
-        return Err(field_err(path, count_field, "must be at least 1"));
-    }
-    if count > MAX_AXIS_VALUES {
-        return Err(field_err(
-            path,
-            count_field,
-            format!("must be at most {MAX_AXIS_VALUES}"),
-        ));
-    }
-    if count == 1 && from != to {
-        return Err(field_err(
-            path,
-            count_field,
-            format!("is 1 but from ({from}) and to ({to}) differ"),
-        ));
-    }
-    if count > 1 && from == to {
-        return Err(field_err(
-            path,
-            count_field,
-            format!("is {count} but from = to = {from}: the values would repeat"),
-        ));
-    }
-    Ok(Range { from, to, count })
-}
-
-fn render(v: &Value) -> String {
-    match v {
-        Value::Number(n) => n.to_string(),
-        other => type_name(other).to_string(),
-    }
-}
-
-fn parse_axis(path: &Path, field: &str, v: &Value) -> Result<Axis, SweepError> {
-    let axis = match v {
-        Value::Array(items) => {
-            if items.is_empty() {
-                return Err(field_err(path, field, "empty list: an axis needs at least one value"));
-            }
-            if items.len() as u64 > MAX_AXIS_VALUES {
-                return Err(field_err(path, field, format!("more than {MAX_AXIS_VALUES} values")));
-            }
-            let mut vals = Vec::with_capacity(items.len());
-            for (i, item) in items.iter().enumerate() {
-                vals.push(positive(path, &format!("{field}[{i}]"), item)?);
-            }
-            Axis::List(vals)
-        }
-        Value::Object(obj) => {
-            no_unknown(path, field, obj, &["log", "linear"])?;
-            match (obj.get("log"), obj.get("linear")) {
-                (Some(r), None) => Axis::Log(parse_range(path, &format!("{field}.log"), r)?),
-                (None, Some(r)) => Axis::Linear(parse_range(path, &format!("{field}.linear"), r)?),
-                (Some(_), Some(_)) => {
-                    return Err(field_err(path, field, "give either `log` or `linear`, not both"))
-                }
-                (None, None) => {
-                    return Err(field_err(
-                        path,
-                        field,
-                        "empty object: expected a list of values, {\"log\": {...}} or {\"linear\": {...}}",
-                    ))
-                }
-            }
-        }
-        other => {
-            return Err(field_err(
-                path,
-                field,
-                format!(
-                    "expected a list of values, {{\"log\": {{...}}}} or {{\"linear\": {{...}}}}, found {}",
-                    type_name(other)
-                ),
-            ))
-        }
-    };
-    // Duplicates would make two identical points, which resume could not tell apart.
-    let mut vals: Vec<(f64, usize)> = match &axis {
-        Axis::List(v) => v.iter().copied().zip(0..).collect(),
-        _ => axis.values().into_iter().zip(0..).collect(),
-    };
-    vals.sort_by(|a, b| a.0.total_cmp(&b.0));
-    if let Some(w) = vals.windows(2).find(|w| w[0].0 == w[1].0) {
-        let (a, b) = (w[0].1.min(w[1].1), w[0].1.max(w[1].1));
-        let at = match &axis {
-            Axis::List(_) => format!("{field}[{b}]"),
-            _ => field.to_string(),
-        };
-        let msg = match &axis {
-            Axis::List(_) => format!("duplicate value {} (same as [{a}])", w[0].0),
-            _ => format!(
-                "the spacing gives the value {} twice (too many values for the range)",
-                w[0].0
-            ),
-        };
-        return Err(field_err(path, at, msg));
-    }
-    Ok(axis)
-}
-
 /// Only safe characters, since the name becomes a directory name.
 fn check_name(path: &Path, name: &str) -> Result<(), SweepError> {
     let ok = !name.is_empty()
@@ -358,49 +89,17 @@ fn check_name(path: &Path, name: &str) -> Result<(), SweepError> {
     }
 }
 
-/// Deserialises the `classifier` object, naming the offending key when one can be found.
-fn parse_classifier(path: &Path, v: Option<&Value>) -> Result<ClassifierSettings, SweepError> {
-    let Some(v) = v else {
-        return Ok(ClassifierSettings::default());
-    };
-    let obj = object(path, "classifier", v)?;
-    match serde_json::from_value::<ClassifierSettings>(v.clone()) {
-        Ok(s) => Ok(s),
-        Err(e) => {
-            // The settings have serde defaults, so each key can be tried alone to find the
-            // one that fails.
-            for (k, val) in obj {
-                let mut one = Map::new();
-                one.insert(k.clone(), val.clone());
-                if let Err(e1) = serde_json::from_value::<ClassifierSettings>(Value::Object(one)) {
-                    return Err(field_err(path, format!("classifier.{k}"), e1.to_string()));
-                }
-            }
-            Err(field_err(path, "classifier", e.to_string()))
-        }
-    }
-}
-
 impl SweepDefinition {
     /// Reads and validates a definition file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, SweepError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| SweepError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_json_str(&text, path)
+        Self::from_json_str(&read_text(path)?, path)
     }
 
     /// Parses and validates a definition; `origin` names it in error messages.
     pub fn from_json_str(text: &str, origin: impl AsRef<Path>) -> Result<Self, SweepError> {
         let path = origin.as_ref();
-        let root: Value = serde_json::from_str(text).map_err(|e| SweepError::Syntax {
-            path: path.to_path_buf(),
-            line: e.line(),
-            column: e.column(),
-            message: strip_position(&e.to_string()),
-        })?;
+        let root = parse_json(text, path)?;
         let obj = root.as_object().ok_or_else(|| {
             field_err(
                 path,
@@ -437,7 +136,10 @@ impl SweepDefinition {
         let velocity = parsed.pop().expect("three axes");
         let mass = parsed.pop().expect("three axes");
         let inertia = parsed.pop().expect("three axes");
-        let classifier = parse_classifier(path, obj.get("classifier"))?;
+        let classifier = match obj.get("classifier") {
+            Some(v) => parse_settings(path, "classifier", v)?,
+            None => ClassifierSettings::default(),
+        };
         let output = match obj.get("output") {
             None | Some(Value::Null) => None,
             Some(Value::String(s)) if !s.is_empty() => Some(PathBuf::from(s)),
@@ -541,14 +243,6 @@ impl SweepDefinition {
     }
 }
 
-/// serde_json's messages end with " at line L column C", which the error already says.
-fn strip_position(msg: &str) -> String {
-    match msg.rfind(" at line ") {
-        Some(i) => msg[..i].to_string(),
-        None => msg.to_string(),
-    }
-}
-
 /// JSON with object keys sorted and no whitespace, whatever serde_json's map order.
 fn write_canonical(v: &Value, out: &mut String) {
     match v {
@@ -600,22 +294,6 @@ mod tests {
         assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
         assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
         assert_eq!(fnv1a64(b"foobar"), 0x85944171f73967e8);
-    }
-
-    #[test]
-    fn log_axis_hits_the_decades() {
-        let a = Axis::Log(Range {
-            from: 1e-5,
-            to: 1e-2,
-            count: 4,
-        });
-        assert_eq!(a.values(), vec![1e-5, 1e-4, 1e-3, 1e-2]);
-        let a = Axis::Linear(Range {
-            from: 1.0,
-            to: 4.0,
-            count: 4,
-        });
-        assert_eq!(a.values(), vec![1.0, 2.0, 3.0, 4.0]);
     }
 
     #[test]

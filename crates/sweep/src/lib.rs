@@ -2,6 +2,7 @@
 //!
 //! - [`classify()`]: one point → [`PointResult`] with its [`Class`] and evidence.
 //! - [`definition`]: [`SweepDefinition`], read from a JSON file; its points and fingerprint.
+//!   [`ClassifierSettings::from_file`] reads a classifier settings file the same way.
 //! - [`store`]: the results directory (`sweep.json`, the points files, atomic rewrites,
 //!   resume with a torn last line tolerated).
 //! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
@@ -13,17 +14,21 @@
 //! - [`figures`]: trajectories sampled for plotting and the paper's figures (`peel plot`).
 //! - [`SweepError`]: the crate's one error type.
 //!
-//! Within the crate a module uses only those below it: `store` the definition, results and
+//! Within the crate a module uses only those below it: `definition` its `axis` and
+//! `settings` readers (and their `fields` helpers); `store` the definition, results and
 //! summary; `shard` the store; `merge` the shards and the store; `runner` all of them.
 
+mod axis;
 mod classify;
 pub mod definition;
 pub mod diagram;
 mod error;
+mod fields;
 pub mod figures;
 pub mod merge;
 mod result;
 pub mod runner;
+mod settings;
 pub mod shard;
 pub mod store;
 pub mod summary;
