@@ -5,17 +5,18 @@ use std::path::PathBuf;
 /// What can go wrong when reading a sweep definition, running a sweep or drawing its diagram.
 ///
 /// Every message is one line and names the file (and, for a bad definition, the field), so
-/// a front end can print it as it is. [`SweepError::is_usage`] tells the errors that are the
+/// a front end can print it as it is. An I/O error is part of that line and therefore not
+/// also the [`std::error::Error::source`]: a front end printing the chain of causes (as
+/// `anyhow`'s `{:#}` does) would otherwise say the operating system's message twice. [`SweepError::is_usage`] tells the errors that are the
 /// user's to fix (a bad or missing definition, an output directory holding another sweep)
 /// from failures of the machine (I/O, a corrupt results file).
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
     /// A definition file (or a directory the user named) could not be read.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {cause}", path.display())]
     Read {
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// A definition file is not valid JSON.
     #[error("{}: invalid JSON at line {line}, column {column}: {message}", path.display())]
@@ -76,12 +77,11 @@ pub enum SweepError {
         message: String,
     },
     /// Writing or reading the outputs failed.
-    #[error("cannot {action} {}: {source}", path.display())]
+    #[error("cannot {action} {}: {cause}", path.display())]
     Io {
         action: &'static str,
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The thread pool could not be built.
     #[error("cannot start {threads} worker threads: {message}")]
@@ -114,12 +114,12 @@ impl SweepError {
     pub(crate) fn io(
         action: &'static str,
         path: impl Into<PathBuf>,
-        source: std::io::Error,
+        cause: std::io::Error,
     ) -> Self {
         SweepError::Io {
             action,
             path: path.into(),
-            source,
+            cause,
         }
     }
 }

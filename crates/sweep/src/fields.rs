@@ -20,9 +20,9 @@ pub(crate) fn parse_json(text: &str, path: &Path) -> Result<Value, SweepError> {
 
 /// Reads the file at `path` as text.
 pub(crate) fn read_text(path: &Path) -> Result<String, SweepError> {
-    std::fs::read_to_string(path).map_err(|source| SweepError::Read {
+    std::fs::read_to_string(path).map_err(|cause| SweepError::Read {
         path: path.to_path_buf(),
-        source,
+        cause,
     })
 }
 

@@ -112,7 +112,7 @@ pub fn merge(dir: &Path) -> Result<MergeReport, SweepError> {
     if !dir.is_dir() {
         return Err(SweepError::Read {
             path: dir.to_path_buf(),
-            source: std::io::Error::new(std::io::ErrorKind::NotFound, "not a directory"),
+            cause: std::io::Error::new(std::io::ErrorKind::NotFound, "not a directory"),
         });
     }
     let (def, fingerprint) = recorded_definition(dir)?;

@@ -219,6 +219,8 @@ struct State {
     counts: ClassCounts,
     resumed: usize,
     total: usize,
+    /// The first failure to record a result, which stops the run.
+    error: Option<SweepError>,
 }
 
 impl State {
@@ -233,6 +235,7 @@ impl State {
             results,
             counts,
             total,
+            error: None,
         }
     }
 
@@ -245,6 +248,23 @@ impl State {
             last,
             moved_aside: None,
             torn_line_dropped: false,
+        }
+    }
+
+    /// Appends `r` (serialised as `line`) to the points file and counts it. A failure is
+    /// kept, the first one only: the workers still running fail after it, with errors
+    /// that only repeat it.
+    fn record(&mut self, r: PointResult, line: Result<String, SweepError>) -> Result<(), ()> {
+        match line.and_then(|l| self.appender.append(&l)) {
+            Ok(()) => {
+                self.counts.add(r.class);
+                self.results.push(r);
+                Ok(())
+            }
+            Err(e) => {
+                self.error.get_or_insert(e);
+                Err(())
+            }
         }
     }
 }
@@ -275,22 +295,21 @@ where
         })?;
     let path = state.appender.path().to_path_buf();
     let shared = Mutex::new(state);
-    pool.install(|| {
-        pending
-            .iter()
-            .par_bridge()
-            .try_for_each(|&p| -> Result<(), SweepError> {
-                let r = run_point(p, settings, classify_fn);
-                let line = store::record_line(&r, &path)?;
-                let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
-                g.appender.append(&line)?;
-                g.counts.add(r.class);
-                g.results.push(r);
-                progress(&g.progress(g.results.last()));
-                Ok(())
-            })
-    })?;
+    // A failure stops the run; the error itself is kept in the state.
+    let _ = pool.install(|| {
+        pending.iter().par_bridge().try_for_each(|&p| {
+            let r = run_point(p, settings, classify_fn);
+            let line = store::record_line(&r, &path);
+            let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
+            g.record(r, line)?;
+            progress(&g.progress(g.results.last()));
+            Ok::<(), ()>(())
+        })
+    });
     let state = shared.into_inner().unwrap_or_else(|e| e.into_inner());
+    if let Some(e) = state.error {
+        return Err(e);
+    }
     state.appender.finish()?;
     Ok((state.results, pool.current_num_threads()))
 }

@@ -32,6 +32,7 @@ use std::path::{Path, PathBuf};
 use peel_model::Params;
 use serde::{Deserialize, Serialize};
 
+use crate::fields::read_text;
 use crate::{PointResult, SweepDefinition, SweepError, SweepSummary};
 
 /// File names inside an output directory.
@@ -56,10 +57,7 @@ pub fn read_sweep_file(dir: &Path) -> Result<SweepFile, SweepError> {
 pub(crate) fn read_json_file<T: serde::de::DeserializeOwned>(
     path: PathBuf,
 ) -> Result<T, SweepError> {
-    let text = std::fs::read_to_string(&path).map_err(|source| SweepError::Read {
-        path: path.clone(),
-        source,
-    })?;
+    let text = read_text(&path)?;
     serde_json::from_str(&text).map_err(|e| SweepError::Corrupt {
         path,
         line: e.line(),
@@ -104,7 +102,7 @@ pub(crate) fn check_out_dir(
     if !dir.is_dir() {
         return Err(SweepError::Read {
             path: dir.to_path_buf(),
-            source: std::io::Error::other("exists and is not a directory"),
+            cause: std::io::Error::other("exists and is not a directory"),
         });
     }
     if dir.join(SWEEP_FILE).exists() {
@@ -254,7 +252,7 @@ pub fn read_points(path: &Path) -> Result<Vec<PointResult>, SweepError> {
     if !path.exists() {
         return Err(SweepError::Read {
             path: path.to_path_buf(),
-            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+            cause: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
         });
     }
     Ok(load_points(path)?.points)
@@ -351,10 +349,17 @@ pub(crate) fn resume(path: &Path, points: &[Params], whose: &str) -> Result<Resu
 }
 
 /// Appends records to a points file, one `write` and flush per record.
+///
+/// A failed append (a full disk) cuts the file back to its last whole record and refuses
+/// every later one, so that a record written after a half-written one can never turn the
+/// half line into an unreadable middle line: the file stays resumable.
 #[derive(Debug)]
 pub(crate) struct PointsAppender {
     file: File,
     path: PathBuf,
+    /// The length of the file up to its last whole record.
+    len: u64,
+    failed: bool,
 }
 
 impl PointsAppender {
@@ -374,9 +379,15 @@ impl PointsAppender {
             file.write_all(b"\n")
                 .map_err(|e| SweepError::io("write", path, e))?;
         }
+        let len = file
+            .metadata()
+            .map_err(|e| SweepError::io("read the length of", path, e))?
+            .len();
         Ok(PointsAppender {
             file,
             path: path.to_path_buf(),
+            len,
+            failed: false,
         })
     }
 
@@ -384,12 +395,33 @@ impl PointsAppender {
         &self.path
     }
 
-    /// Appends one record line (from [`record_line`]).
+    /// Appends one record line (from [`record_line`]). After a failure nothing more is
+    /// written: the error says so, and the first failure is the one to report.
     pub(crate) fn append(&mut self, line: &str) -> Result<(), SweepError> {
-        self.file
+        if self.failed {
+            return Err(SweepError::io(
+                "append to",
+                &self.path,
+                std::io::Error::other("an earlier append failed"),
+            ));
+        }
+        match self
+            .file
             .write_all(line.as_bytes())
             .and_then(|_| self.file.flush())
-            .map_err(|e| SweepError::io("append to", &self.path, e))
+        {
+            Ok(()) => {
+                self.len += line.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                self.failed = true;
+                // Best effort: if even this fails, the torn line is the last one, which a
+                // resume cuts off.
+                let _ = self.file.set_len(self.len);
+                Err(SweepError::io("append to", &self.path, e))
+            }
+        }
     }
 
     /// Syncs the appended records to the disk.
@@ -442,18 +474,29 @@ pub fn write_summary(dir: &Path, summary: &SweepSummary) -> Result<(), SweepErro
     write_atomic(&dir.join(SUMMARY_FILE), "summary.json.tmp", text.as_bytes())
 }
 
-/// Creates `path` with `bytes`, synced to the disk.
+/// Creates `path` with `bytes`, synced to the disk; on failure (a full disk) removes what
+/// it created, so that no partial temporary file is left behind.
 fn write_new_file(path: &Path, bytes: &[u8]) -> Result<(), SweepError> {
     let mut f = File::create(path).map_err(|e| SweepError::io("create", path, e))?;
-    f.write_all(bytes)
-        .map_err(|e| SweepError::io("write", path, e))?;
-    f.sync_all().map_err(|e| SweepError::io("sync", path, e))
+    let written = f
+        .write_all(bytes)
+        .map_err(|e| SweepError::io("write", path, e))
+        .and_then(|()| f.sync_all().map_err(|e| SweepError::io("sync", path, e)));
+    if written.is_err() {
+        drop(f);
+        let _ = std::fs::remove_file(path);
+    }
+    written
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename;
+/// on failure neither the temporary file nor a changed `path` is left behind.
 pub(crate) fn write_atomic(path: &Path, tmp_name: &str, bytes: &[u8]) -> Result<(), SweepError> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let tmp = dir.join(tmp_name);
     write_new_file(&tmp, bytes)?;
-    std::fs::rename(&tmp, path).map_err(|e| SweepError::io("rename into place", path, e))
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        SweepError::io("rename into place", path, e)
+    })
 }
