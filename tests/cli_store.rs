@@ -1,13 +1,15 @@
-//! The results directory under stress, through the built binary: a full disk (a real,
-//! tiny tmpfs). The sweeps use the fake classifier (`--fake-classify-ms`), identical in
-//! every run.
+//! The results directory under stress, through the built binary: two runs on one points
+//! file, a run killed with SIGKILL, a full disk (a real, tiny tmpfs). The sweeps use the
+//! fake classifier (`--fake-classify-ms`), identical in every run.
 
+use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 mod common;
-use common::{lines_without_timing, peel, stderr, write};
+use common::{cmd, lines_without_timing, peel, stderr, write};
 
 /// 32 points.
 const TINY: &str = r#"{"name": "tiny", "axes": {"inertia": [1e-5, 1e-4, 1e-3, 1e-2],
@@ -143,4 +145,114 @@ fn a_full_disk_is_reported_once_leaves_no_temporary_file_and_resumes() {
         failed_at.iter().any(|m| m.contains(".tmp")),
         "some size fails while writing a temporary file: {failed_at:#?}"
     );
+}
+
+/// The error lines of a run (those the front end prints, `peel: ...`).
+fn error_lines(o: &std::process::Output) -> Vec<String> {
+    stderr(o)
+        .lines()
+        .filter(|l| l.starts_with("peel: "))
+        .map(str::to_string)
+        .collect()
+}
+
+fn records(path: &Path) -> usize {
+    fs::read_to_string(path).map_or(0, |t| t.lines().count())
+}
+
+#[test]
+fn a_second_writer_is_refused_at_once_and_a_killed_run_does_not_block_the_resume() {
+    let dir = tmp("busy");
+    let def = write(&dir, "tiny.json", TINY);
+    let out = dir.join("out");
+    let out_s = out.to_str().unwrap();
+    let mut first = cmd(&[
+        "sweep",
+        &def,
+        "--out",
+        out_s,
+        "--threads",
+        "2",
+        "-q",
+        "--fake-classify-ms",
+        "200",
+    ])
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .spawn()
+    .unwrap();
+    let points = out.join("points.jsonl");
+    let start = Instant::now();
+    while records(&points) < 2 {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the sweep did not start"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+
+    let pid = format!("pid {}", first.id());
+    let t0 = Instant::now();
+    let second = sweep(&def, &out);
+    let refused_in = t0.elapsed();
+    let err = error_lines(&second);
+    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
+    assert_eq!(err.len(), 1, "{err:?}");
+    assert!(
+        err[0].contains("points.jsonl is being written by another run")
+            && err[0].contains(&pid)
+            && err[0].contains("started ")
+            && err[0].contains("--fake-classify-ms 200"),
+        "names the running process: {}",
+        err[0]
+    );
+    assert!(
+        refused_in < Duration::from_secs(2),
+        "at once: {refused_in:?}"
+    );
+    // Moving the directory aside under it, and merging into it, are refused too.
+    for args in [
+        vec!["sweep", &def, "--out", out_s, "--force-new", "-q"],
+        vec!["merge", out_s],
+    ] {
+        let o = peel(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(&pid), "{args:?}: {}", stderr(&o));
+    }
+    assert!(out.is_dir(), "not moved aside");
+    // A shard writes its own file of the directory: the running sweep does not block it.
+    let o = peel(&[
+        "sweep",
+        &def,
+        "--out",
+        out_s,
+        "--shard",
+        "0/2",
+        "-q",
+        "--fake-classify-ms",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(records(&out.join("points.0.jsonl")), 16);
+
+    first.kill().unwrap(); // SIGKILL: the lock file stays, the lock goes with the process.
+    first.wait().unwrap();
+    let done = records(&points);
+    assert!((2..32).contains(&done), "killed mid-run: {done} of 32");
+    assert!(out.join("points.jsonl.lock").exists());
+    let o = sweep(&def, &out);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("resuming, {done} of 32 points already done")),
+        "{}",
+        stderr(&o)
+    );
+    let keys: BTreeSet<String> = lines_without_timing(&points)
+        .iter()
+        .map(|l| {
+            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+            format!("{} {} {}", v["inertia"], v["mass"], v["velocity"])
+        })
+        .collect();
+    assert_eq!((keys.len(), records(&points)), (32, 32), "every point once");
 }

@@ -69,6 +69,13 @@ pub enum SweepError {
     /// shard file without its `shard.<I>.json`, …).
     #[error("{}: {message}", path.display())]
     ShardConflict { path: PathBuf, message: String },
+    /// Another run is writing the points file (it holds the file's lock): a second writer
+    /// would compute every point again. `holder` says who (pid, host, start, command).
+    #[error(
+        "{} is being written by another run ({holder}); wait for it to end, or stop it",
+        path.display()
+    )]
+    Busy { path: PathBuf, holder: String },
     /// A results file has a record that cannot be read (other than a torn last line).
     #[error("{}: line {line}: {message}", path.display())]
     Corrupt {
@@ -107,6 +114,7 @@ impl SweepError {
                 | SweepError::Unidentified { .. }
                 | SweepError::ForeignShard { .. }
                 | SweepError::ShardConflict { .. }
+                | SweepError::Busy { .. }
                 | SweepError::NoPoints { .. }
         )
     }

@@ -4,7 +4,7 @@
 //! - [`definition`]: [`SweepDefinition`], read from a JSON file; its points and fingerprint.
 //!   [`ClassifierSettings::from_file`] reads a classifier settings file the same way.
 //! - [`store`]: the results directory (`sweep.json`, the points files, atomic rewrites,
-//!   resume with a torn last line tolerated).
+//!   resume with a torn last line tolerated); one writer per points file, by a lock.
 //! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
 //!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
 //! - [`summary`]: [`SweepSummary`] (`summary.json`) and [`ClassCounts`].
@@ -16,7 +16,8 @@
 //!
 //! Within the crate a module uses only those below it: `definition` its `axis` and
 //! `settings` readers (and their `fields` helpers); `store` the definition, results and
-//! summary; `shard` the store; `merge` the shards and the store; `runner` all of them.
+//! summary; `shard` the store; `merge` the shards, the store and the `lock`; `runner` all
+//! of them.
 
 mod axis;
 mod classify;
@@ -25,6 +26,7 @@ pub mod diagram;
 mod error;
 mod fields;
 pub mod figures;
+mod lock;
 pub mod merge;
 mod result;
 pub mod runner;

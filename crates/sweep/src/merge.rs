@@ -14,7 +14,8 @@
 //!   points with the shard each belongs to, so that rerunning those shards and merging again
 //!   completes the sweep.
 //!
-//! What it found is the [`MergeReport`].
+//! It holds the lock of `points.jsonl` meanwhile ([`SweepError::Busy`] if a run writes
+//! it). What it found is the [`MergeReport`].
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -22,6 +23,7 @@ use std::time::Instant;
 
 use peel_model::Params;
 
+use crate::lock::lock_points;
 use crate::shard::{assign, read_shard_file, shard_indices, Shard};
 use crate::store::{
     foreign_record, read_points_checked, read_sweep_file, write_sorted_points, write_summary,
@@ -116,6 +118,8 @@ pub fn merge(dir: &Path) -> Result<MergeReport, SweepError> {
         });
     }
     let (def, fingerprint) = recorded_definition(dir)?;
+    // points.jsonl is read and rewritten: not under a run writing it, nor another merge.
+    let _lock = lock_points(dir, POINTS_FILE)?;
     let all = def.points();
     let inputs = inputs(dir, &fingerprint)?;
     let found = collect(&inputs, &all, &dir.join(SWEEP_FILE))?;

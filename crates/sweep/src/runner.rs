@@ -11,7 +11,9 @@
 //! partition in `shard.<I>.json`, and writes no `summary.json`: [`crate::merge()`] combines
 //! the shards.
 //!
-//! A directory holding a `sweep.json` with another fingerprint is refused
+//! A run holds the lock of its points file ([`crate::store`]) from start to end, so a second
+//! run on the same file is refused ([`SweepError::Busy`]) rather than computing every point
+//! again. A directory holding a `sweep.json` with another fingerprint is refused
 //! ([`SweepError::Changed`]) unless [`RunOptions::force_new`] is set, which moves the old
 //! directory aside to `<dir>.old-N`.
 //!
@@ -29,6 +31,7 @@ use std::time::Instant;
 use peel_model::Params;
 use rayon::prelude::*;
 
+use crate::lock::{self, WriterLock};
 use crate::shard::{self, expected_cost, Shard};
 use crate::store::{self, PointsAppender};
 use crate::{classify, Class, ClassCounts, ClassifierSettings, PointResult, SweepDefinition};
@@ -158,10 +161,13 @@ struct Prepared {
     /// The run's points (the shard's, for a sharded run), in the definition's order.
     all: Vec<Params>,
     moved_aside: Option<PathBuf>,
+    /// Held until the run ends: one writer per points file.
+    _lock: WriterLock,
 }
 
-/// Moves an old directory aside (`force_new`) or checks that it holds this sweep, writes
-/// `sweep.json`, and claims the shard.
+/// Moves an old directory aside (`force_new`, refused while a run writes in it) or checks
+/// that it holds this sweep, takes the lock of the points file, writes `sweep.json`, and
+/// claims the shard.
 fn prepare(def: &SweepDefinition, opts: &RunOptions) -> Result<Prepared, SweepError> {
     let dir = opts.out_dir.as_path();
     let fingerprint = def.fingerprint();
@@ -175,12 +181,14 @@ fn prepare(def: &SweepDefinition, opts: &RunOptions) -> Result<Prepared, SweepEr
         });
     }
     let moved_aside = if opts.force_new && dir.is_dir() && store::is_results_dir(dir) {
+        let _writers = lock::lock_all(dir)?;
         Some(store::move_aside(dir)?)
     } else {
         store::check_out_dir(dir, &fingerprint, &points_name)?;
         None
     };
     std::fs::create_dir_all(dir).map_err(|e| SweepError::io("create", dir, e))?;
+    let lock = lock::lock_points(dir, &points_name)?;
     store::ensure_sweep_file(dir, def, &fingerprint)?;
     let all = match opts.shard {
         Some(s) => {
@@ -194,6 +202,7 @@ fn prepare(def: &SweepDefinition, opts: &RunOptions) -> Result<Prepared, SweepEr
         points_path: dir.join(points_name),
         all,
         moved_aside,
+        _lock: lock,
     })
 }
 

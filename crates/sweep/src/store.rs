@@ -21,6 +21,10 @@
 //! killed while writing it) is cut off and its point recomputed; an unreadable line before
 //! the last is an error ([`SweepError::Corrupt`]), since it cannot be the trace of a kill.
 //!
+//! Each points file has one writer at a time: a run (or a merge) holds the lock
+//! `<points file>.lock` while it writes (see the crate's `lock` module, which says who holds
+//! it when a second writer is refused).
+//!
 //! Rewrites go through a temporary file and a rename, so a reader sees the old file or the
 //! new one, never half of either.
 
