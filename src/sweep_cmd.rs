@@ -13,8 +13,8 @@ use peel_model::Params;
 use peel_sweep::runner::{self, RunOptions};
 use peel_sweep::store;
 use peel_sweep::{
-    diagram, Class, ClassifierSettings, PointResult, Progress, SweepDefinition, SweepError,
-    SweepSummary,
+    diagram, Class, ClassifierSettings, ClassifyError, PointResult, Progress, SweepDefinition,
+    SweepError, SweepSummary,
 };
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -89,7 +89,12 @@ pub fn fake_classify(p: &Params, settings: &ClassifierSettings, ms: u64) -> Poin
         wall_s: 0.0,
         settings: settings.clone(),
         version: env!("CARGO_PKG_VERSION").to_string(),
-        error: Some(format!("fake classifier (--fake-classify-ms {ms})")),
+        error: Some(
+            ClassifyError::Synthetic {
+                note: format!("fake classifier (--fake-classify-ms {ms})"),
+            }
+            .into(),
+        ),
     }
 }
 
@@ -376,8 +381,8 @@ pub fn check(a: CheckArgs) -> Result<ExitCode> {
             .map(|p| {
                 let start = Instant::now();
                 let mut r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(p)))
-                    .unwrap_or_else(|_| {
-                        runner::failed_record(p, &settings, "classifier panicked".into())
+                    .unwrap_or_else(|payload| {
+                        runner::failed_record(p, &settings, ClassifyError::from_panic(&*payload))
                     });
                 r.wall_s = start.elapsed().as_secs_f64();
                 let mut d = done.lock().unwrap_or_else(|e| e.into_inner());

@@ -37,7 +37,7 @@ use peel_solver::events::{Direction, EventDetector};
 use peel_solver::{Config, Rodas, Stats, StepOutcome};
 use serde::{Deserialize, Serialize};
 
-use crate::{Class, PointResult};
+use crate::{Class, ClassifyError, PointResult};
 
 /// Every threshold the classifier uses; recorded with each verdict.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -255,7 +255,7 @@ pub fn classify(params: &Params, settings: &ClassifierSettings) -> PointResult {
     };
     if let Err(e) = run(params, settings, &mut ctx, &mut r) {
         r.class = Class::Failed;
-        r.error = Some(e);
+        r.error = Some(e.into());
     }
     r.stats = ctx.stats;
     r.wall_s = ctx.started.elapsed().as_secs_f64();
@@ -267,15 +267,15 @@ fn run(
     s: &ClassifierSettings,
     ctx: &mut Ctx,
     r: &mut PointResult,
-) -> Result<(), String> {
-    let model = TapeModel::new(*params).map_err(|e| e.to_string())?;
+) -> Result<(), ClassifyError> {
+    let model = TapeModel::new(*params)?;
     let cfg = s.solver_config();
     let fp = model.fixed_point();
     let mut y0 = fp;
     y0[3] *= 1.0 + s.perturb;
-    let st = model.stability().map_err(|e| e.to_string())?;
+    let st = model.stability()?;
 
-    let mut solver = Rodas::new(&model, cfg.clone(), 0.0, y0).map_err(|e| e.to_string())?;
+    let mut solver = Rodas::new(&model, cfg.clone(), 0.0, y0)?;
     if st.stable {
         // Does the perturbed state come back? Scaled distance as the solver measures error.
         let dist = |y: &[f64; 4]| {
@@ -283,11 +283,9 @@ fn run(
                 .map(|i| ((y[i] - fp[i]) / (s.atol.max(1e-12) + fp[i].abs().max(1e-3))).abs())
                 .fold(0.0f64, f64::max)
         };
-        solver
-            .set_stop_time(s.fixed_point_t)
-            .map_err(|e| e.to_string())?;
+        solver.set_stop_time(s.fixed_point_t)?;
         loop {
-            let out = solver.step().map_err(|e| e.to_string())?;
+            let out = solver.step()?;
             if dist(solver.y()) < s.fixed_point_tol {
                 ctx.stats += *solver.stats();
                 let mut re: Vec<f64> = st.eigenvalues.iter().map(|e| e.re).collect();
@@ -312,19 +310,21 @@ fn run(
     let mut ev = EventDetector::new(g, Direction::Rising);
     ev.prime(&solver);
     let t_max = s.t_transient_max;
-    solver.set_stop_time(t_max).map_err(|e| e.to_string())?;
+    solver.set_stop_time(t_max)?;
     let mut n_steps = 0u64;
     // Transient: until stationary (or periodic), at least t_transient_min.
     loop {
-        let out = solver.step().map_err(|e| e.to_string())?;
+        let out = solver.step()?;
         n_steps += 1;
         if n_steps.is_multiple_of(4096) && ctx.started.elapsed().as_secs_f64() > s.wall_budget_s {
             ctx.stats += *solver.stats();
-            r.error = Some(format!(
-                "wall budget of {} s exceeded during the transient at t = {}",
-                s.wall_budget_s,
-                solver.t()
-            ));
+            r.error = Some(
+                ClassifyError::WallBudgetInTransient {
+                    budget_s: s.wall_budget_s,
+                    t: solver.t(),
+                }
+                .into(),
+            );
             r.t_transient = solver.t();
             return Ok(());
         }
@@ -347,25 +347,22 @@ fn run(
     r.t_transient = solver.t();
     ctx.stats += *solver.stats();
     if sec.count == 0 {
-        return Err(format!(
-            "no crossing of the section v = V in {} s and the fixed point is not the attractor",
-            solver.t()
-        ));
+        return Err(ClassifyError::NoCrossing { t: solver.t() });
     }
 
     // Lyapunov phase, with the section still watched. Measurement starts, and blocks end,
     // at section crossings (the first after `block_s` has elapsed), so that block means of
     // a regular orbit are taken over whole cycles.
     let t0 = solver.t();
-    let fresh = Rodas::new(&model, cfg.clone(), t0, *solver.y()).map_err(|e| e.to_string())?;
-    let mut tr = Tracker::new(fresh, s.k, 0.0, f64::INFINITY).map_err(|e| e.to_string())?;
+    let fresh = Rodas::new(&model, cfg.clone(), t0, *solver.y())?;
+    let mut tr = Tracker::new(fresh, s.k, 0.0, f64::INFINITY)?;
     let t_stop = t0 + s.tangent_transient + s.lyap_max_s;
-    tr.set_stop_time(t_stop).map_err(|e| e.to_string())?;
+    tr.set_stop_time(t_stop)?;
     let mut ev = EventDetector::new(g, Direction::Rising);
     ev.prime(tr.solver());
     let mut block_t0 = f64::NAN;
     loop {
-        let out = tr.step().map_err(|e| e.to_string())?;
+        let out = tr.step()?;
         n_steps += 1;
         let t_now = tr.solver().t();
         let mut closed = false;
@@ -412,10 +409,13 @@ fn run(
                 r.section_points = Some(sec.count);
                 r.class = decided.unwrap_or(Class::Undecided);
                 if wall_hit && decided.is_none() {
-                    r.error = Some(format!(
-                        "wall budget of {} s exceeded after {} s measured",
-                        s.wall_budget_s, est.t_measured
-                    ));
+                    r.error = Some(
+                        ClassifyError::WallBudgetMeasuring {
+                            budget_s: s.wall_budget_s,
+                            t_measured: est.t_measured,
+                        }
+                        .into(),
+                    );
                 }
                 return Ok(());
             }
@@ -459,7 +459,7 @@ fn periodic<G: Fn(&[f64; 4]) -> f64 + Copy>(
     t: f64,
     y: [f64; 4],
     g: G,
-) -> Result<(), String> {
+) -> Result<(), ClassifyError> {
     let n = sec.times.len();
     let period_est = sec.times[n - 1] - sec.times[n - 1 - p];
     let fl = floquet(
@@ -471,8 +471,7 @@ fn periodic<G: Fn(&[f64; 4]) -> f64 + Copy>(
         Direction::Rising,
         p,
         4.0 * period_est + 1.0,
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     ctx.stats += fl.stats;
     r.t_transient = t;
     r.period = Some(fl.period);
@@ -495,9 +494,13 @@ fn periodic<G: Fn(&[f64; 4]) -> f64 + Copy>(
     r.exponents = fl.exponents;
     if nontrivial_max >= s.zero_tol {
         r.class = Class::Undecided;
-        r.error = Some(format!(
-            "section repeats with period {p} but a Floquet exponent is {nontrivial_max:.3e} >= 0"
-        ));
+        r.error = Some(
+            ClassifyError::UnstableCycle {
+                period: p,
+                exponent: nontrivial_max,
+            }
+            .into(),
+        );
         return Ok(());
     }
     r.class = if p <= s.max_period {

@@ -1,6 +1,14 @@
-//! The crate's one error type.
+//! The crate's error types: [`SweepError`] for what a sweep's files and runs can meet,
+//! [`ClassifyError`] (with its stable [`ErrorKind`]) for why a point has no class.
 
 use std::path::PathBuf;
+
+use peel_lyapunov::LyapunovError;
+use peel_model::ModelError;
+use peel_solver::SolverError;
+use serde::{Deserialize, Serialize};
+
+use crate::Class;
 
 /// What can go wrong when reading a sweep definition, running a sweep or drawing its diagram.
 ///
@@ -129,5 +137,120 @@ impl SweepError {
             path: path.into(),
             cause,
         }
+    }
+}
+
+/// Why the classifier could not give a point a class, or what makes the class it gave
+/// doubtful. Recorded in the point's `error` (see [`crate::PointResult`]) as its
+/// [`ErrorKind`] and message.
+#[derive(Debug, thiserror::Error)]
+pub enum ClassifyError {
+    /// The parameters do not make a model.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The integration failed.
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+    /// The Lyapunov or Floquet computation failed.
+    #[error(transparent)]
+    Lyapunov(#[from] LyapunovError),
+    /// The trajectory never reached the Poincaré section.
+    #[error("no crossing of the section v = V in {t} s and the fixed point is not the attractor")]
+    NoCrossing { t: f64 },
+    /// The wall-time budget ran out before the transient ended (the class is `undecided`).
+    #[error("wall budget of {budget_s} s exceeded during the transient at t = {t}")]
+    WallBudgetInTransient { budget_s: f64, t: f64 },
+    /// The wall-time budget ran out before the exponents decided (`undecided`).
+    #[error("wall budget of {budget_s} s exceeded after {t_measured} s measured")]
+    WallBudgetMeasuring { budget_s: f64, t_measured: f64 },
+    /// The section repeats with a period, but the cycle is not stable (`undecided`).
+    #[error("section repeats with period {period} but a Floquet exponent is {exponent:.3e} >= 0")]
+    UnstableCycle { period: usize, exponent: f64 },
+    /// The classifier gave numbers that JSON cannot hold (cleared; the class is `failed`).
+    /// `earlier` is the message of the error the result already had.
+    #[error(
+        "classifier returned non-finite {} (class was {class}){}",
+        fields.join(", "),
+        earlier.as_deref().map(|e| format!("; {e}")).unwrap_or_default()
+    )]
+    NonFinite {
+        fields: Vec<&'static str>,
+        class: Class,
+        earlier: Option<String>,
+    },
+    /// The classifier panicked.
+    #[error("classifier panicked: {message}")]
+    Panic { message: String },
+    /// Not a failure: the result was made up by a test classifier, which says so here so
+    /// that it is never taken for a computed one.
+    #[error("{note}")]
+    Synthetic { note: String },
+}
+
+impl ClassifyError {
+    /// The error of a caught panic, with the panic's message when it has one.
+    pub fn from_panic(payload: &(dyn std::any::Any + Send)) -> ClassifyError {
+        let message = if let Some(s) = payload.downcast_ref::<&str>() {
+            s.to_string()
+        } else if let Some(s) = payload.downcast_ref::<String>() {
+            s.clone()
+        } else {
+            "(no message)".to_string()
+        };
+        ClassifyError::Panic { message }
+    }
+
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            ClassifyError::Model(_) => ErrorKind::Model,
+            ClassifyError::Solver(_) => ErrorKind::Solver,
+            ClassifyError::Lyapunov(_) => ErrorKind::Lyapunov,
+            ClassifyError::NoCrossing { .. } => ErrorKind::NoCrossing,
+            ClassifyError::WallBudgetInTransient { .. }
+            | ClassifyError::WallBudgetMeasuring { .. } => ErrorKind::WallBudget,
+            ClassifyError::UnstableCycle { .. } => ErrorKind::UnstableCycle,
+            ClassifyError::NonFinite { .. } => ErrorKind::NonFinite,
+            ClassifyError::Panic { .. } => ErrorKind::Panic,
+            ClassifyError::Synthetic { .. } => ErrorKind::Synthetic,
+        }
+    }
+}
+
+/// The kind of a [`ClassifyError`]: the stable, snake_case `kind` of a point's `error` in
+/// `points.jsonl`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ErrorKind {
+    Model,
+    Solver,
+    Lyapunov,
+    NoCrossing,
+    WallBudget,
+    UnstableCycle,
+    NonFinite,
+    Panic,
+    Synthetic,
+    /// An error recorded, as a message alone, before errors had kinds, whose text does
+    /// not show which kind it was.
+    Unknown,
+}
+
+impl ErrorKind {
+    /// The kind of an error recorded as a message alone, by the text that each kind's
+    /// message starts with; [`ErrorKind::Unknown`] for the others (the model, solver and
+    /// Lyapunov errors have no common text).
+    pub fn of_message(message: &str) -> ErrorKind {
+        const PREFIXES: [(&str, ErrorKind); 6] = [
+            ("no crossing of the section", ErrorKind::NoCrossing),
+            ("wall budget of ", ErrorKind::WallBudget),
+            ("section repeats with period", ErrorKind::UnstableCycle),
+            ("classifier returned non-finite", ErrorKind::NonFinite),
+            ("classifier panicked", ErrorKind::Panic),
+            ("fake classifier", ErrorKind::Synthetic),
+        ];
+        PREFIXES
+            .iter()
+            .find(|(p, _)| message.starts_with(p))
+            .map_or(ErrorKind::Unknown, |&(_, k)| k)
     }
 }

@@ -12,7 +12,9 @@
 //!   machine or Slurm array task), and [`merge()`] of their results ([`MergeReport`]).
 //! - [`diagram`]: the phase diagram (`phase-diagram.svg`, `.png`), one panel per V.
 //! - [`figures`]: trajectories sampled for plotting and the paper's figures (`peel plot`).
-//! - [`SweepError`]: the crate's one error type.
+//! - [`SweepError`]: what reading, running and writing a sweep can meet;
+//!   [`ClassifyError`]: why a point has no class, recorded as a [`PointError`] by its
+//!   [`ErrorKind`].
 //!
 //! Within the crate a module uses only those below it: `definition` its `axis` and
 //! `settings` readers (and their `fields` helpers); `store` the definition, results and
@@ -20,6 +22,7 @@
 //! of them.
 
 mod axis;
+mod class;
 mod classify;
 pub mod definition;
 pub mod diagram;
@@ -35,11 +38,12 @@ pub mod shard;
 pub mod store;
 pub mod summary;
 
+pub use class::Class;
 pub use classify::{classify, ClassifierSettings};
 pub use definition::{Axes, Axis, Range, SweepDefinition};
-pub use error::SweepError;
+pub use error::{ClassifyError, ErrorKind, SweepError};
 pub use merge::{merge, MergeReport};
-pub use result::{Class, PointResult};
+pub use result::{PointError, PointResult};
 pub use runner::{run, run_with, Progress, RunOptions};
 pub use shard::Shard;
 pub use summary::{ClassCounts, SweepSummary};

@@ -1,62 +1,10 @@
-//! The record of one classified point: one JSON line of `points.jsonl`.
+//! The record of one classified point: one JSON line of `points.jsonl` ([`PointResult`]),
+//! with what went wrong, if anything, as a [`PointError`] (`{"kind", "message"}`).
 
 use peel_solver::Stats;
 use serde::{Deserialize, Serialize};
 
-use crate::ClassifierSettings;
-
-/// The classes a point can get.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Class {
-    /// Steady peeling is the attractor.
-    FixedPoint,
-    /// A limit cycle with a short period in section crossings.
-    Periodic,
-    /// A limit cycle whose period is many section crossings.
-    LongPeriodic,
-    /// Two zero exponents and no period: a torus.
-    QuasiPeriodic,
-    /// A positive exponent inside the marginal band.
-    MarginallyChaotic,
-    Chaotic,
-    /// The evidence did not settle within the budget.
-    Undecided,
-    /// The integration failed; see `error`.
-    Failed,
-}
-
-impl Class {
-    pub const ALL: [Class; 8] = [
-        Class::FixedPoint,
-        Class::Periodic,
-        Class::LongPeriodic,
-        Class::QuasiPeriodic,
-        Class::MarginallyChaotic,
-        Class::Chaotic,
-        Class::Undecided,
-        Class::Failed,
-    ];
-
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Class::FixedPoint => "fixed_point",
-            Class::Periodic => "periodic",
-            Class::LongPeriodic => "long_periodic",
-            Class::QuasiPeriodic => "quasi_periodic",
-            Class::MarginallyChaotic => "marginally_chaotic",
-            Class::Chaotic => "chaotic",
-            Class::Undecided => "undecided",
-            Class::Failed => "failed",
-        }
-    }
-}
-
-impl std::fmt::Display for Class {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
+use crate::{Class, ClassifierSettings, ClassifyError, ErrorKind};
 
 /// One classified point with its evidence. Field names are the `points.jsonl` keys.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -83,7 +31,8 @@ pub struct PointResult {
     pub wall_s: f64,
     pub settings: ClassifierSettings,
     pub version: String,
-    pub error: Option<String>,
+    /// Why the point failed, or what is doubtful about its class.
+    pub error: Option<PointError>,
 }
 
 impl PointResult {
@@ -93,6 +42,64 @@ impl PointResult {
         PointResult {
             wall_s: 0.0,
             ..self.clone()
+        }
+    }
+}
+
+/// The `error` of a [`PointResult`]: a [`ClassifyError`] as recorded, `{"kind": ...,
+/// "message": ...}`, so that a points file can be queried by kind.
+///
+/// Files written before errors had kinds hold the message alone, as a string; it reads
+/// back with the kind its text shows ([`ErrorKind::of_message`]).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(from = "ErrorRecord")]
+pub struct PointError {
+    pub kind: ErrorKind,
+    /// The error's message, one line.
+    pub message: String,
+}
+
+impl From<ClassifyError> for PointError {
+    fn from(e: ClassifyError) -> Self {
+        PointError {
+            kind: e.kind(),
+            message: e.to_string(),
+        }
+    }
+}
+
+impl std::fmt::Display for PointError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// The two shapes an `error` is read from.
+#[derive(Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a string or an object {\"kind\": ..., \"message\": ...}"
+)]
+enum ErrorRecord {
+    Message(String),
+    Typed(TypedRecord),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TypedRecord {
+    kind: ErrorKind,
+    message: String,
+}
+
+impl From<ErrorRecord> for PointError {
+    fn from(r: ErrorRecord) -> Self {
+        match r {
+            ErrorRecord::Message(message) => PointError {
+                kind: ErrorKind::of_message(&message),
+                message,
+            },
+            ErrorRecord::Typed(TypedRecord { kind, message }) => PointError { kind, message },
         }
     }
 }

@@ -34,8 +34,8 @@ use rayon::prelude::*;
 use crate::lock::{self, WriterLock};
 use crate::shard::{self, expected_cost, Shard};
 use crate::store::{self, PointsAppender};
-use crate::{classify, Class, ClassCounts, ClassifierSettings, PointResult, SweepDefinition};
-use crate::{SweepError, SweepSummary};
+use crate::{classify, Class, ClassCounts, ClassifierSettings, ClassifyError, PointResult};
+use crate::{SweepDefinition, SweepError, SweepSummary};
 
 /// The results-directory readers under the path the diagram module imports them from.
 pub use crate::store::{read_points, read_sweep_file, POINTS_FILE};
@@ -339,7 +339,11 @@ fn finish(
 }
 
 /// The record of a point that could not be classified.
-pub fn failed_record(params: &Params, settings: &ClassifierSettings, error: String) -> PointResult {
+pub fn failed_record(
+    params: &Params,
+    settings: &ClassifierSettings,
+    error: ClassifyError,
+) -> PointResult {
     PointResult {
         inertia: params.inertia,
         mass: params.mass,
@@ -356,24 +360,14 @@ pub fn failed_record(params: &Params, settings: &ClassifierSettings, error: Stri
         wall_s: 0.0,
         settings: settings.clone(),
         version: env!("CARGO_PKG_VERSION").to_string(),
-        error: Some(error),
-    }
-}
-
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s.to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "(no message)".to_string()
+        error: Some(error.into()),
     }
 }
 
 /// JSON writes a non-finite number as `null`, which would not read back into an `f64`: such
 /// a result is recorded as failed, with the offending fields named and cleared.
 fn json_safe(mut r: PointResult) -> PointResult {
-    let mut bad: Vec<&str> = Vec::new();
+    let mut bad: Vec<&'static str> = Vec::new();
     let vec_ok = |v: &[f64]| v.iter().all(|x| x.is_finite());
     if !vec_ok(&r.exponents) {
         bad.push("exponents");
@@ -405,17 +399,13 @@ fn json_safe(mut r: PointResult) -> PointResult {
     if bad.is_empty() {
         return r;
     }
-    let msg = format!(
-        "classifier returned non-finite {} (class was {}){}",
-        bad.join(", "),
-        r.class,
-        r.error
-            .as_deref()
-            .map(|e| format!("; {e}"))
-            .unwrap_or_default()
-    );
+    let error = ClassifyError::NonFinite {
+        fields: bad,
+        class: r.class,
+        earlier: r.error.take().map(|e| e.message),
+    };
     r.class = Class::Failed;
-    r.error = Some(msg);
+    r.error = Some(error.into());
     r
 }
 
@@ -430,11 +420,7 @@ where
     let wall = start.elapsed().as_secs_f64();
     let mut r = match out {
         Ok(r) => r,
-        Err(payload) => failed_record(
-            params,
-            settings,
-            format!("classifier panicked: {}", panic_message(&*payload)),
-        ),
+        Err(payload) => failed_record(params, settings, ClassifyError::from_panic(&*payload)),
     };
     r.inertia = params.inertia;
     r.mass = params.mass;

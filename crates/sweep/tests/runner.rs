@@ -10,8 +10,8 @@ use std::time::Duration;
 use peel_model::Params;
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE, SUMMARY_FILE};
 use peel_sweep::{
-    diagram, run_with, Class, ClassifierSettings, PointResult, Progress, RunOptions,
-    SweepDefinition, SweepError,
+    diagram, run_with, Class, ClassifierSettings, ErrorKind, PointError, PointResult, Progress,
+    RunOptions, SweepDefinition, SweepError,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -344,7 +344,10 @@ fn failures_and_panics_are_recorded_and_the_sweep_goes_on() {
         let mut r = fake(p);
         if *p == fail_at {
             r.class = Class::Failed;
-            r.error = Some("integration failed: step size too small".into());
+            r.error = Some(PointError {
+                kind: ErrorKind::Solver,
+                message: "integration failed: step size too small".into(),
+            });
         }
         if *p == nan_at {
             r.exponents[1] = f64::NAN;
@@ -363,31 +366,33 @@ fn failures_and_panics_are_recorded_and_the_sweep_goes_on() {
             .find(|r| r.inertia == p.inertia && r.mass == p.mass && r.velocity == p.velocity)
             .unwrap()
     };
-    let f = find(fail_at);
+    let error = |p: Params| {
+        let f = find(p);
+        assert_eq!(f.class, Class::Failed);
+        let e = f.error.clone().unwrap();
+        (e.kind, e.message)
+    };
     assert_eq!(
-        (f.class, f.error.as_deref()),
+        error(fail_at),
         (
-            Class::Failed,
-            Some("integration failed: step size too small")
+            ErrorKind::Solver,
+            "integration failed: step size too small".to_string()
         )
     );
-    let f = find(panic_at);
-    assert_eq!(f.class, Class::Failed);
+    let (kind, e) = error(panic_at);
     assert!(
-        f.error
-            .as_deref()
-            .unwrap()
-            .contains("panicked: injected panic"),
-        "{:?}",
-        f.error
+        kind == ErrorKind::Panic && e == "classifier panicked: injected panic at V = 1",
+        "{kind:?} {e}"
+    );
+    let (kind, e) = error(nan_at);
+    assert!(
+        kind == ErrorKind::NonFinite
+            && e.contains("non-finite")
+            && e.contains("exponents")
+            && e.contains("period"),
+        "{kind:?} {e}"
     );
     let f = find(nan_at);
-    assert_eq!(f.class, Class::Failed);
-    let e = f.error.as_deref().unwrap();
-    assert!(
-        e.contains("non-finite") && e.contains("exponents") && e.contains("period"),
-        "{e}"
-    );
     // The file reads back (no `null` where a number belongs).
     assert!(f.exponents.is_empty() && f.period.is_none());
 }
@@ -437,4 +442,77 @@ fn force_new_never_moves_a_directory_that_is_not_a_results_directory() {
     assert!(s.moved_aside.is_none());
     assert_eq!(fs::read_to_string(dir.join("notes.txt")).unwrap(), "mine");
     assert!(!Path::new(&format!("{}.old-1", dir.display())).exists());
+}
+
+#[test]
+fn errors_are_recorded_by_kind_and_old_string_errors_still_read() {
+    let d = def(DEF);
+    let dir = tmp("error-shapes");
+    let pts = d.points();
+    let with_error = |p: &Params| {
+        let mut r = fake(p);
+        if *p == pts[0] {
+            r.class = Class::Undecided;
+            r.error = Some(
+                peel_sweep::ClassifyError::UnstableCycle {
+                    period: 3,
+                    exponent: 0.25,
+                }
+                .into(),
+            );
+        }
+        r
+    };
+    run_with(&d, &opts(&dir, 1), with_error, quiet).unwrap();
+    let text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
+    let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    assert_eq!(
+        first["error"],
+        serde_json::json!({"kind": "unstable_cycle",
+            "message": "section repeats with period 3 but a Floquet exponent is 2.500e-1 >= 0"})
+    );
+    // A directory written before errors had kinds: the message alone, as a string.
+    let old: Vec<String> = text
+        .lines()
+        .take(3)
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+            if let Some(e) = v["error"].get("message").cloned() {
+                v["error"] = e;
+            }
+            v.to_string()
+        })
+        .collect();
+    assert!(old[0].contains(r#""error":"section repeats"#), "{}", old[0]);
+    fs::write(dir.join(POINTS_FILE), old.join("\n") + "\n").unwrap();
+    let s = run_with(&d, &opts(&dir, 1), with_error, quiet).unwrap();
+    assert_eq!((s.resumed, s.computed), (3, 24));
+    assert_eq!(
+        fs::read_to_string(dir.join(POINTS_FILE))
+            .unwrap()
+            .lines()
+            .next(),
+        text.lines().next(),
+        "read back with its kind, rewritten in the new shape"
+    );
+    for (message, kind) in [
+        ("classifier panicked: boom", ErrorKind::Panic),
+        (
+            "wall budget of 10 s exceeded after 3 s measured",
+            ErrorKind::WallBudget,
+        ),
+        (
+            "fake classifier (--fake-classify-ms 0)",
+            ErrorKind::Synthetic,
+        ),
+        ("step size 1e-20 too small at t = 3", ErrorKind::Unknown),
+    ] {
+        let e: PointError = serde_json::from_value(serde_json::json!(message)).unwrap();
+        assert_eq!((e.kind, e.message.as_str()), (kind, message));
+    }
+    let bad = serde_json::from_value::<PointError>(serde_json::json!({"kind": "solver"}));
+    assert!(bad
+        .unwrap_err()
+        .to_string()
+        .contains("a string or an object"));
 }

@@ -1,0 +1,56 @@
+//! The classes a point can get ([`Class`]).
+
+use serde::{Deserialize, Serialize};
+
+/// The classes a point can get.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Class {
+    /// Steady peeling is the attractor.
+    FixedPoint,
+    /// A limit cycle with a short period in section crossings.
+    Periodic,
+    /// A limit cycle whose period is many section crossings.
+    LongPeriodic,
+    /// Two zero exponents and no period: a torus.
+    QuasiPeriodic,
+    /// A positive exponent inside the marginal band.
+    MarginallyChaotic,
+    Chaotic,
+    /// The evidence did not settle within the budget.
+    Undecided,
+    /// The integration failed; see `error`.
+    Failed,
+}
+
+impl Class {
+    pub const ALL: [Class; 8] = [
+        Class::FixedPoint,
+        Class::Periodic,
+        Class::LongPeriodic,
+        Class::QuasiPeriodic,
+        Class::MarginallyChaotic,
+        Class::Chaotic,
+        Class::Undecided,
+        Class::Failed,
+    ];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Class::FixedPoint => "fixed_point",
+            Class::Periodic => "periodic",
+            Class::LongPeriodic => "long_periodic",
+            Class::QuasiPeriodic => "quasi_periodic",
+            Class::MarginallyChaotic => "marginally_chaotic",
+            Class::Chaotic => "chaotic",
+            Class::Undecided => "undecided",
+            Class::Failed => "failed",
+        }
+    }
+}
+
+impl std::fmt::Display for Class {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
