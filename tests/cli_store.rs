@@ -256,3 +256,147 @@ fn a_second_writer_is_refused_at_once_and_a_killed_run_does_not_block_the_resume
         .collect();
     assert_eq!((keys.len(), records(&points)), (32, 32), "every point once");
 }
+
+/// `n` bytes of deterministic garbage (a linear congruential generator from `seed`).
+fn garbage(seed: u64, n: usize) -> Vec<u8> {
+    let mut x = seed;
+    (0..n)
+        .map(|_| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 33) as u8
+        })
+        .collect()
+}
+
+/// A copy of the files of `from` in `to`.
+fn copy_dir(from: &Path, to: &Path) {
+    fs::create_dir_all(to).unwrap();
+    for e in fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        fs::copy(e.path(), to.join(e.file_name())).unwrap();
+    }
+}
+
+#[test]
+fn fuzzed_files_exit_2_with_one_line_naming_them() {
+    let dir = tmp("fuzzed");
+    let def = write(&dir, "tiny.json", TINY);
+    let good = dir.join("good");
+    assert_eq!(sweep(&def, &good).status.code(), Some(0));
+    let sharded = dir.join("sharded");
+    for s in ["0/2", "1/2"] {
+        let o = peel(&[
+            "sweep",
+            &def,
+            "--out",
+            sharded.to_str().unwrap(),
+            "--shard",
+            s,
+            "-q",
+            "--fake-classify-ms",
+            "0",
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    let points = fs::read_to_string(good.join("points.jsonl")).unwrap();
+    let mut lines: Vec<&str> = points.lines().collect();
+    lines[5] = r#"{"inertia": 1e-3, "mass": "#;
+    let torn_middle = lines.join("\n") + "\n";
+
+    // (what to run, which file is fuzzed, the fuzzed bytes)
+    let mut cases: Vec<(Vec<String>, PathBuf, Vec<u8>)> = Vec::new();
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let out = s(&dir.join("out"));
+    for (i, bytes) in [
+        garbage(1, 200),
+        TINY.replace("[1, 4]", "[1, \"4\"]").into_bytes(),
+        TINY.replace("}}", "}, \"\\n\": 1}").into_bytes(),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let f = dir.join(format!("def-{i}.json"));
+        cases.push((
+            vec!["sweep".into(), s(&f), "--out".into(), out.clone()],
+            f,
+            bytes,
+        ));
+    }
+    for (i, bytes) in [garbage(2, 100), br#"{"rtol": [1e-8]}"#.to_vec()]
+        .into_iter()
+        .enumerate()
+    {
+        let f = dir.join(format!("settings-{i}.json"));
+        let args = [
+            "classify",
+            "-I",
+            "1e-2",
+            "-m",
+            "0.1",
+            "-V",
+            "6",
+            "--settings",
+        ];
+        let mut args: Vec<String> = args.iter().map(|a| a.to_string()).collect();
+        args.push(s(&f));
+        cases.push((args, f, bytes));
+    }
+    for (i, (from, file, bytes, cmd)) in [
+        (
+            &good,
+            "points.jsonl",
+            torn_middle.clone().into_bytes(),
+            "sweep",
+        ),
+        (&good, "points.jsonl", garbage(3, 300), "diagram"),
+        (&good, "sweep.json", garbage(4, 50), "sweep"),
+        (
+            &good,
+            "sweep.json",
+            b"{\"fingerprint\": 7}".to_vec(),
+            "merge",
+        ),
+        (&sharded, "shard.0.json", garbage(5, 80), "merge"),
+        (
+            &sharded,
+            "points.1.jsonl",
+            torn_middle.into_bytes(),
+            "merge",
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let copy = dir.join(format!("results-{i}"));
+        copy_dir(from, &copy);
+        let args = match cmd {
+            "sweep" => vec![
+                "sweep".into(),
+                def.clone(),
+                "--out".into(),
+                s(&copy),
+                "-q".into(),
+            ],
+            _ => vec![cmd.to_string(), s(&copy)],
+        };
+        cases.push((args, copy.join(file), bytes));
+    }
+
+    for (args, file, bytes) in cases {
+        fs::write(&file, bytes).unwrap();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = peel(&args);
+        let err = error_lines(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert_eq!(err.len(), 1, "{args:?}: one error line: {}", stderr(&o));
+        assert!(
+            err[0].contains(file.to_str().unwrap()),
+            "{args:?}: names {}: {}",
+            file.display(),
+            err[0]
+        );
+        assert!(stderr(&o).lines().count() <= 2, "{args:?}: {}", stderr(&o));
+    }
+}

@@ -12,12 +12,13 @@ use crate::Class;
 
 /// What can go wrong when reading a sweep definition, running a sweep or drawing its diagram.
 ///
-/// Every message is one line and names the file (and, for a bad definition, the field), so
-/// a front end can print it as it is. An I/O error is part of that line and therefore not
-/// also the [`std::error::Error::source`]: a front end printing the chain of causes (as
-/// `anyhow`'s `{:#}` does) would otherwise say the operating system's message twice. [`SweepError::is_usage`] tells the errors that are the
-/// user's to fix (a bad or missing definition, an output directory holding another sweep)
-/// from failures of the machine (I/O, a corrupt results file).
+/// Every message is one line and names the file (and, for a bad definition or settings
+/// file, the field), so a front end can print it as it is. An I/O error is part of that
+/// line and therefore not also the [`std::error::Error::source`]: a front end printing the
+/// chain of causes (as `anyhow`'s `{:#}` does) would otherwise say the operating system's
+/// message twice. [`SweepError::is_usage`] tells the errors that are the user's to fix (a
+/// bad or missing input file, an unreadable results file, an output directory holding
+/// another sweep or in use by another run) from failures of the machine (I/O).
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
     /// A definition file (or a directory the user named) could not be read.
@@ -84,7 +85,8 @@ pub enum SweepError {
         path.display()
     )]
     Busy { path: PathBuf, holder: String },
-    /// A results file has a record that cannot be read (other than a torn last line).
+    /// A results file has a record that cannot be read (other than a torn last line), or
+    /// is otherwise not what it should be: the user's to repair or move aside.
     #[error("{}: line {line}: {message}", path.display())]
     Corrupt {
         path: PathBuf,
@@ -110,8 +112,9 @@ pub enum SweepError {
 }
 
 impl SweepError {
-    /// Whether the error is in what the user asked for (a definition file, an output
-    /// directory), rather than a failure while doing it: front ends give these exit code 2.
+    /// Whether the error is in what the user asked for (a definition or settings file, an
+    /// output directory and the files in it), rather than a failure while doing it: front
+    /// ends give these exit code 2.
     pub fn is_usage(&self) -> bool {
         matches!(
             self,
@@ -123,6 +126,7 @@ impl SweepError {
                 | SweepError::ForeignShard { .. }
                 | SweepError::ShardConflict { .. }
                 | SweepError::Busy { .. }
+                | SweepError::Corrupt { .. }
                 | SweepError::NoPoints { .. }
         )
     }

@@ -26,12 +26,23 @@ pub(crate) fn read_text(path: &Path) -> Result<String, SweepError> {
     })
 }
 
-/// `field` of `prefix`: `prefix.field`, or `field` alone at the top level.
-pub(crate) fn join(prefix: &str, field: &str) -> String {
-    if prefix.is_empty() {
-        field.to_string()
+/// Key `key` of the object at `prefix`: `prefix.key`, or `key` alone at the top level. A
+/// key that is not a plain name is quoted as in JSON, so that an empty key shows and a
+/// control character cannot break the one-line message.
+pub(crate) fn join(prefix: &str, key: &str) -> String {
+    let plain = !key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'));
+    let key = if plain {
+        key.to_string()
     } else {
-        format!("{prefix}.{field}")
+        Value::String(key.to_string()).to_string()
+    };
+    if prefix.is_empty() {
+        key
+    } else {
+        format!("{prefix}.{key}")
     }
 }
 
@@ -43,8 +54,22 @@ pub(crate) fn field_err(
     SweepError::Field {
         path: path.to_path_buf(),
         field: field.into(),
-        message: message.into(),
+        message: one_line(&message.into()),
     }
+}
+
+/// `s` with its control characters escaped: serde's messages quote unknown keys and
+/// variants as they are, and a newline in one would break the one-line message.
+pub(crate) fn one_line(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 pub(crate) fn type_name(v: &Value) -> &'static str {

@@ -196,7 +196,7 @@ fn recorded_shard(dir: &Path, i: usize, fingerprint: &str) -> Result<Shard, Swee
     let meta_path = dir.join(format!("shard.{i}.json"));
     let meta = match read_shard_file(dir, i) {
         Ok(m) => m,
-        Err(SweepError::Read { .. }) => {
+        Err(SweepError::Read { cause, .. }) if cause.kind() == std::io::ErrorKind::NotFound => {
             return Err(SweepError::ShardConflict {
                 path: points_path,
                 message: format!(

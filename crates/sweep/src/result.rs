@@ -78,7 +78,7 @@ impl std::fmt::Display for PointError {
 #[derive(Deserialize)]
 #[serde(
     untagged,
-    expecting = "a string or an object {\"kind\": ..., \"message\": ...}"
+    expecting = "`error` must be a string or an object {\"kind\": ..., \"message\": ...}"
 )]
 enum ErrorRecord {
     Message(String),

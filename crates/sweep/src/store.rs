@@ -36,7 +36,7 @@ use std::path::{Path, PathBuf};
 use peel_model::Params;
 use serde::{Deserialize, Serialize};
 
-use crate::fields::read_text;
+use crate::fields::{one_line, read_text};
 use crate::{PointResult, SweepDefinition, SweepError, SweepSummary};
 
 /// File names inside an output directory.
@@ -65,7 +65,7 @@ pub(crate) fn read_json_file<T: serde::de::DeserializeOwned>(
     serde_json::from_str(&text).map_err(|e| SweepError::Corrupt {
         path,
         line: e.line(),
-        message: e.to_string(),
+        message: one_line(&e.to_string()),
     })
 }
 
@@ -240,7 +240,8 @@ fn load_points(path: &Path) -> Result<Loaded, SweepError> {
                         path: path.to_path_buf(),
                         line: line_no,
                         message: format!(
-                            "unreadable record ({e}); only a torn last line is tolerated"
+                            "unreadable record ({}); only a torn last line is tolerated",
+                            one_line(&e.to_string())
                         ),
                     })
                 }

@@ -328,7 +328,7 @@ fn a_corrupt_middle_line_is_an_error() {
         matches!(err, SweepError::Corrupt { line: 4, .. }),
         "{err:?}"
     );
-    assert!(!err.is_usage());
+    assert!(err.is_usage(), "a bad input file: exit code 2");
 }
 
 #[test]
