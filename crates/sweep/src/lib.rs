@@ -16,10 +16,11 @@
 //!   [`ClassifyError`]: why a point has no class, recorded as a [`PointError`] by its
 //!   [`ErrorKind`].
 //!
-//! Within the crate a module uses only those below it: `definition` its `axis` and
-//! `settings` readers (and their `fields` helpers); `store` the definition, results and
-//! summary; `shard` the store; `merge` the shards, the store and the `lock`; `runner` all
-//! of them.
+//! Within the crate a module uses only those below it. At the bottom `class` and `error`,
+//! then `result` (which shares `ClassifierSettings` with `classify`, the one pair that
+//! use each other); `definition` uses its `axis` and `settings` readers (and their
+//! `fields` helpers); `store` the definition, results and summary; `shard` the store;
+//! `merge` the shards, the store and the `lock`; `runner` all of them.
 
 mod axis;
 mod class;
