@@ -11,9 +11,10 @@ use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use peel_model::Params;
 use peel_sweep::runner::{self, RunOptions};
+use peel_sweep::store;
 use peel_sweep::{
-    diagram, Class, ClassifierSettings, PointResult, Progress, SweepDefinition, SweepError,
-    SweepSummary,
+    diagram, Class, ClassifierSettings, ClassifyError, PointResult, Progress, SweepDefinition,
+    SweepError, SweepSummary,
 };
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -47,12 +48,10 @@ fn threads_of(t: Option<usize>) -> Result<usize> {
 }
 
 fn settings_of(path: Option<&Path>) -> Result<ClassifierSettings> {
-    let Some(path) = path else {
-        return Ok(ClassifierSettings::default());
-    };
-    let text =
-        std::fs::read_to_string(path).map_err(|e| usage(format!("{}: {e}", path.display())))?;
-    serde_json::from_str(&text).map_err(|e| usage(format!("{}: {e}", path.display())))
+    match path {
+        Some(path) => ClassifierSettings::from_file(path).map_err(sweep_err),
+        None => Ok(ClassifierSettings::default()),
+    }
 }
 
 /// The test-only classifier behind the hidden `--fake-classify-ms N`: sleeps N ms, then
@@ -90,7 +89,12 @@ pub fn fake_classify(p: &Params, settings: &ClassifierSettings, ms: u64) -> Poin
         wall_s: 0.0,
         settings: settings.clone(),
         version: env!("CARGO_PKG_VERSION").to_string(),
-        error: Some(format!("fake classifier (--fake-classify-ms {ms})")),
+        error: Some(
+            ClassifyError::Synthetic {
+                note: format!("fake classifier (--fake-classify-ms {ms})"),
+            }
+            .into(),
+        ),
     }
 }
 
@@ -322,8 +326,8 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         summary.resumed,
         summary.threads,
         fmt_duration(summary.wall_s_run),
-        out_dir.join(runner::POINTS_FILE).display(),
-        out_dir.join(runner::SUMMARY_FILE).display(),
+        out_dir.join(store::POINTS_FILE).display(),
+        out_dir.join(store::SUMMARY_FILE).display(),
         files.svg.display(),
         files.png.display()
     );
@@ -377,8 +381,8 @@ pub fn check(a: CheckArgs) -> Result<ExitCode> {
             .map(|p| {
                 let start = Instant::now();
                 let mut r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(p)))
-                    .unwrap_or_else(|_| {
-                        runner::failed_record(p, &settings, "classifier panicked".into())
+                    .unwrap_or_else(|payload| {
+                        runner::failed_record(p, &settings, ClassifyError::from_panic(&*payload))
                     });
                 r.wall_s = start.elapsed().as_secs_f64();
                 let mut d = done.lock().unwrap_or_else(|e| e.into_inner());
@@ -433,8 +437,8 @@ pub fn diagram(a: DiagramArgs) -> Result<ExitCode> {
         return Err(usage(format!("{}: not a directory", dir.display())));
     }
     let files = diagram::draw_dir(&dir).map_err(sweep_err)?;
-    let points = runner::read_points(&dir.join(runner::POINTS_FILE)).map_err(sweep_err)?;
-    let sf = runner::read_sweep_file(&dir).ok();
+    let points = store::read_points(&dir.join(store::POINTS_FILE)).map_err(sweep_err)?;
+    let sf = store::read_sweep_file(&dir).ok();
     let name = sf
         .as_ref()
         .and_then(|s| {

@@ -1,21 +1,31 @@
-//! The crate's one error type.
+//! The crate's error types: [`SweepError`] for what a sweep's files and runs can meet,
+//! [`ClassifyError`] (with its stable [`ErrorKind`]) for why a point has no class.
 
 use std::path::PathBuf;
 
+use peel_lyapunov::LyapunovError;
+use peel_model::ModelError;
+use peel_solver::SolverError;
+use serde::{Deserialize, Serialize};
+
+use crate::Class;
+
 /// What can go wrong when reading a sweep definition, running a sweep or drawing its diagram.
 ///
-/// Every message is one line and names the file (and, for a bad definition, the field), so
-/// a front end can print it as it is. [`SweepError::is_usage`] tells the errors that are the
-/// user's to fix (a bad or missing definition, an output directory holding another sweep)
-/// from failures of the machine (I/O, a corrupt results file).
+/// Every message is one line and names the file (and, for a bad definition or settings
+/// file, the field), so a front end can print it as it is. An I/O error is part of that
+/// line and therefore not also the [`std::error::Error::source`]: a front end printing the
+/// chain of causes (as `anyhow`'s `{:#}` does) would otherwise say the operating system's
+/// message twice. [`SweepError::is_usage`] tells the errors that are the user's to fix (a
+/// bad or missing input file, an unreadable results file, an output directory holding
+/// another sweep or in use by another run) from failures of the machine (I/O).
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
     /// A definition file (or a directory the user named) could not be read.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {cause}", path.display())]
     Read {
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// A definition file is not valid JSON.
     #[error("{}: invalid JSON at line {line}, column {column}: {message}", path.display())]
@@ -68,7 +78,15 @@ pub enum SweepError {
     /// shard file without its `shard.<I>.json`, …).
     #[error("{}: {message}", path.display())]
     ShardConflict { path: PathBuf, message: String },
-    /// A results file has a record that cannot be read (other than a torn last line).
+    /// Another run is writing the points file (it holds the file's lock): a second writer
+    /// would compute every point again. `holder` says who (pid, host, start, command).
+    #[error(
+        "{} is being written by another run ({holder}); wait for it to end, or stop it",
+        path.display()
+    )]
+    Busy { path: PathBuf, holder: String },
+    /// A results file has a record that cannot be read (other than a torn last line), or
+    /// is otherwise not what it should be: the user's to repair or move aside.
     #[error("{}: line {line}: {message}", path.display())]
     Corrupt {
         path: PathBuf,
@@ -76,12 +94,11 @@ pub enum SweepError {
         message: String,
     },
     /// Writing or reading the outputs failed.
-    #[error("cannot {action} {}: {source}", path.display())]
+    #[error("cannot {action} {}: {cause}", path.display())]
     Io {
         action: &'static str,
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The thread pool could not be built.
     #[error("cannot start {threads} worker threads: {message}")]
@@ -95,8 +112,9 @@ pub enum SweepError {
 }
 
 impl SweepError {
-    /// Whether the error is in what the user asked for (a definition file, an output
-    /// directory), rather than a failure while doing it: front ends give these exit code 2.
+    /// Whether the error is in what the user asked for (a definition or settings file, an
+    /// output directory and the files in it), rather than a failure while doing it: front
+    /// ends give these exit code 2.
     pub fn is_usage(&self) -> bool {
         matches!(
             self,
@@ -107,6 +125,8 @@ impl SweepError {
                 | SweepError::Unidentified { .. }
                 | SweepError::ForeignShard { .. }
                 | SweepError::ShardConflict { .. }
+                | SweepError::Busy { .. }
+                | SweepError::Corrupt { .. }
                 | SweepError::NoPoints { .. }
         )
     }
@@ -114,12 +134,127 @@ impl SweepError {
     pub(crate) fn io(
         action: &'static str,
         path: impl Into<PathBuf>,
-        source: std::io::Error,
+        cause: std::io::Error,
     ) -> Self {
         SweepError::Io {
             action,
             path: path.into(),
-            source,
+            cause,
         }
+    }
+}
+
+/// Why the classifier could not give a point a class, or what makes the class it gave
+/// doubtful. Recorded in the point's `error` (see [`crate::PointResult`]) as its
+/// [`ErrorKind`] and message.
+#[derive(Debug, thiserror::Error)]
+pub enum ClassifyError {
+    /// The parameters do not make a model.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The integration failed.
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+    /// The Lyapunov or Floquet computation failed.
+    #[error(transparent)]
+    Lyapunov(#[from] LyapunovError),
+    /// The trajectory never reached the Poincaré section.
+    #[error("no crossing of the section v = V in {t} s and the fixed point is not the attractor")]
+    NoCrossing { t: f64 },
+    /// The wall-time budget ran out before the transient ended (the class is `undecided`).
+    #[error("wall budget of {budget_s} s exceeded during the transient at t = {t}")]
+    WallBudgetInTransient { budget_s: f64, t: f64 },
+    /// The wall-time budget ran out before the exponents decided (`undecided`).
+    #[error("wall budget of {budget_s} s exceeded after {t_measured} s measured")]
+    WallBudgetMeasuring { budget_s: f64, t_measured: f64 },
+    /// The section repeats with a period, but the cycle is not stable (`undecided`).
+    #[error("section repeats with period {period} but a Floquet exponent is {exponent:.3e} >= 0")]
+    UnstableCycle { period: usize, exponent: f64 },
+    /// The classifier gave numbers that JSON cannot hold (cleared; the class is `failed`).
+    /// `earlier` is the message of the error the result already had.
+    #[error(
+        "classifier returned non-finite {} (class was {class}){}",
+        fields.join(", "),
+        earlier.as_deref().map(|e| format!("; {e}")).unwrap_or_default()
+    )]
+    NonFinite {
+        fields: Vec<&'static str>,
+        class: Class,
+        earlier: Option<String>,
+    },
+    /// The classifier panicked.
+    #[error("classifier panicked: {message}")]
+    Panic { message: String },
+    /// Not a failure: the result was made up by a test classifier, which says so here so
+    /// that it is never taken for a computed one.
+    #[error("{note}")]
+    Synthetic { note: String },
+}
+
+impl ClassifyError {
+    /// The error of a caught panic, with the panic's message when it has one.
+    pub fn from_panic(payload: &(dyn std::any::Any + Send)) -> ClassifyError {
+        let message = if let Some(s) = payload.downcast_ref::<&str>() {
+            s.to_string()
+        } else if let Some(s) = payload.downcast_ref::<String>() {
+            s.clone()
+        } else {
+            "(no message)".to_string()
+        };
+        ClassifyError::Panic { message }
+    }
+
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            ClassifyError::Model(_) => ErrorKind::Model,
+            ClassifyError::Solver(_) => ErrorKind::Solver,
+            ClassifyError::Lyapunov(_) => ErrorKind::Lyapunov,
+            ClassifyError::NoCrossing { .. } => ErrorKind::NoCrossing,
+            ClassifyError::WallBudgetInTransient { .. }
+            | ClassifyError::WallBudgetMeasuring { .. } => ErrorKind::WallBudget,
+            ClassifyError::UnstableCycle { .. } => ErrorKind::UnstableCycle,
+            ClassifyError::NonFinite { .. } => ErrorKind::NonFinite,
+            ClassifyError::Panic { .. } => ErrorKind::Panic,
+            ClassifyError::Synthetic { .. } => ErrorKind::Synthetic,
+        }
+    }
+}
+
+/// The kind of a [`ClassifyError`]: the stable, snake_case `kind` of a point's `error` in
+/// `points.jsonl`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ErrorKind {
+    Model,
+    Solver,
+    Lyapunov,
+    NoCrossing,
+    WallBudget,
+    UnstableCycle,
+    NonFinite,
+    Panic,
+    Synthetic,
+    /// An error recorded, as a message alone, before errors had kinds, whose text does
+    /// not show which kind it was.
+    Unknown,
+}
+
+impl ErrorKind {
+    /// The kind of an error recorded as a message alone, by the text that each kind's
+    /// message starts with; [`ErrorKind::Unknown`] for the others (the model, solver and
+    /// Lyapunov errors have no common text).
+    pub fn of_message(message: &str) -> ErrorKind {
+        const PREFIXES: [(&str, ErrorKind); 6] = [
+            ("no crossing of the section", ErrorKind::NoCrossing),
+            ("wall budget of ", ErrorKind::WallBudget),
+            ("section repeats with period", ErrorKind::UnstableCycle),
+            ("classifier returned non-finite", ErrorKind::NonFinite),
+            ("classifier panicked", ErrorKind::Panic),
+            ("fake classifier", ErrorKind::Synthetic),
+        ];
+        PREFIXES
+            .iter()
+            .find(|(p, _)| message.starts_with(p))
+            .map_or(ErrorKind::Unknown, |&(_, k)| k)
     }
 }

@@ -2,26 +2,49 @@
 //!
 //! - [`classify()`]: one point → [`PointResult`] with its [`Class`] and evidence.
 //! - [`definition`]: [`SweepDefinition`], read from a JSON file; its points and fingerprint.
+//!   [`ClassifierSettings::from_file`] reads a classifier settings file the same way.
+//! - [`store`]: the results directory (`sweep.json`, the points files, atomic rewrites,
+//!   resume with a torn last line tolerated); one writer per points file, by a lock.
 //! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
 //!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
-//! - [`shard`]: a deterministic, cost-balanced partition of a sweep into shards (one per
-//!   machine or Slurm array task), and [`shard::merge`] of their results.
+//! - [`summary`]: [`SweepSummary`] (`summary.json`) and [`ClassCounts`].
+//! - [`shard`]: a deterministic, cost-balanced partition of a sweep into [`Shard`]s (one per
+//!   machine or Slurm array task), and [`merge()`] of their results ([`MergeReport`]).
 //! - [`diagram`]: the phase diagram (`phase-diagram.svg`, `.png`), one panel per V.
 //! - [`figures`]: trajectories sampled for plotting and the paper's figures (`peel plot`).
-//! - [`SweepError`]: the crate's one error type.
+//! - [`SweepError`]: what reading, running and writing a sweep can meet;
+//!   [`ClassifyError`]: why a point has no class, recorded as a [`PointError`] by its
+//!   [`ErrorKind`].
+//!
+//! Within the crate a module uses only those below it. At the bottom `class` and `error`,
+//! then `result` (which shares `ClassifierSettings` with `classify`, the one pair that
+//! use each other); `definition` uses its `axis` and `settings` readers (and their
+//! `fields` helpers); `store` the definition, results and summary; `shard` the store;
+//! `merge` the shards, the store and the `lock`; `runner` all of them.
 
+mod axis;
+mod class;
 mod classify;
 pub mod definition;
 pub mod diagram;
 mod error;
+mod fields;
 pub mod figures;
+mod lock;
+pub mod merge;
 mod result;
 pub mod runner;
+mod settings;
 pub mod shard;
+pub mod store;
+pub mod summary;
 
+pub use class::Class;
 pub use classify::{classify, ClassifierSettings};
 pub use definition::{Axes, Axis, Range, SweepDefinition};
-pub use error::SweepError;
-pub use result::{Class, PointResult};
-pub use runner::{run, run_with, ClassCounts, Progress, RunOptions, SweepSummary};
-pub use shard::{merge, MergeReport, Shard};
+pub use error::{ClassifyError, ErrorKind, SweepError};
+pub use merge::{merge, MergeReport};
+pub use result::{PointError, PointResult};
+pub use runner::{run, run_with, Progress, RunOptions};
+pub use shard::Shard;
+pub use summary::{ClassCounts, SweepSummary};
