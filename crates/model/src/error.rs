@@ -1,4 +1,7 @@
-//! The crate's one error type.
+//! The crate's error types: [`ModelError`] for a model and its parameters, [`StudyError`] for
+//! the runs of the DAE study, which can also fail in the integrator.
+
+use peel_solver::SolverError;
 
 /// What can go wrong when building or analysing a model.
 ///
@@ -20,4 +23,18 @@ pub enum ModelError {
     /// faer's eigenvalue solver did not converge on the Jacobian at the fixed point.
     #[error("eigenvalue solver failed on the fixed-point Jacobian: {0}")]
     Eigen(String),
+}
+
+/// What can go wrong in a run of the DAE study ([`crate::dae_study`]): a parameter, a setting
+/// of the run, or the integration. The DAE's breakdown at a fold of `f` is not an error: it is
+/// what the study records.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error("integration failed: {0}")]
+    Solver(#[from] SolverError),
+    /// A setting out of range (the caller's to fix).
+    #[error("invalid {field}: {reason}")]
+    Invalid { field: &'static str, reason: String },
 }

@@ -39,14 +39,14 @@
 //! Its falling branch (`∂f/∂v < 0`) makes the steady state `(0, V/R, f(V,V)/k, V)` unstable
 //! for `V` in [`unstable_window`], about `(0.579, 4.982)`.
 //!
-//! Equation numbers are those of the paper's LaTeX source (`shared/paper`): each `eqnarray`
-//! row without `\nonumber` counts, which makes the written-out `v̇` Eq. (8) and the peel force
-//! Eq. (9). PHYSICS.md calls them (7) and (8).
+//! Equation numbers are those of De & Ananthakrishna (2005), counting each row of its
+//! equation arrays that carries a number: the written-out `v̇` is Eq. (8) and the peel force
+//! Eq. (9).
 //!
 //! # Map of the crate
 //!
-//! - [`Params`], [`Constants`]: one validated parameter point; [`ModelError`] the crate's one
-//!   error type.
+//! - [`Params`], [`Constants`]: one validated parameter point; [`ModelError`] what can be
+//!   wrong with it.
 //! - [`PeelForce`]: `f(·, V)` with the `V`-only terms precomputed; [`peel_force`],
 //!   [`peel_force_dv`], [`peel_force_dv2`] for one-off evaluation.
 //! - [`Geometry`], [`geometry`]: `L` and `θ` at a contact angle.
@@ -54,6 +54,9 @@
 //!   Jacobian and Jacobian derivative, its fixed point and [`Stability`], and [`Observables`].
 //! - [`TapeDae`]: the singular `m → 0` model of the 2004 paper, as an index-1 DAE with mass
 //!   matrix `diag(1,1,1,0)`.
+//! - [`dae_study`]: the study of the paper's Fig. 2, without plotting: the [`folds`] of `f`,
+//!   runs sampled on a time grid, the DAE from a consistent start to its breakdown at a fold,
+//!   and the ODE from the same start; [`StudyError`] its errors.
 //! - [`ALPHA`], [`OMEGA`], [`U`], [`V`]: indices into the state vector.
 //!
 //! Outside the domain (`v <= 0`, non-finite numbers) every [`peel_solver::Problem`] method
@@ -66,6 +69,7 @@
 
 mod core;
 mod dae;
+pub mod dae_study;
 mod error;
 mod force;
 mod geometry;
@@ -75,7 +79,8 @@ mod stability;
 
 pub use crate::core::{Observables, ALPHA, OMEGA, U, V};
 pub use dae::TapeDae;
-pub use error::ModelError;
+pub use dae_study::{folds, Fold};
+pub use error::{ModelError, StudyError};
 pub use force::{peel_force, peel_force_dv, peel_force_dv2, PeelForce};
 pub use geometry::{geometry, Geometry};
 pub use ode::TapeModel;

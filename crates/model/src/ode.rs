@@ -48,6 +48,14 @@ impl TapeModel {
         self.core.fixed_point()
     }
 
+    /// The usual start on the attractor: the fixed point with `v` raised by `perturb`
+    /// (relative).
+    pub fn perturbed_start(&self, perturb: f64) -> [f64; 4] {
+        let mut y = self.fixed_point();
+        y[3] *= 1.0 + perturb;
+        y
+    }
+
     /// Eigenvalues of the Jacobian at the fixed point and whether they all have negative real
     /// part. The paper: the fixed point loses stability by a Hopf bifurcation where
     /// `∂f/∂v (V, V) < 0` (see [`crate::unstable_window`]).
