@@ -5,12 +5,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use anyhow::{bail, Context, Result};
+use peel_figures::diagram;
 use peel_sweep::runner::{self, POINTS_FILE, SUMMARY_FILE, SWEEP_FILE};
 use peel_sweep::shard::{self, MAX_SHARDS};
-use peel_sweep::{diagram, Shard, SweepDefinition, SweepError};
+use peel_sweep::{Shard, SweepDefinition, SweepError};
 
 use crate::cli::{MergeArgs, SlurmArgs};
-use crate::sweep_cmd::{fmt_duration, point_label, sweep_err, usage};
+use crate::sweep_cmd::{fig_err, fmt_duration, point_label, sweep_err, usage};
 
 /// The directory of the generated scripts and the job logs, inside the results directory.
 pub const SLURM_DIR: &str = "slurm";
@@ -74,7 +75,7 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
         .summary
         .as_ref()
         .expect("a merge without conflicts writes a summary");
-    let files = diagram::draw_dir(&dir).map_err(sweep_err)?;
+    let files = diagram::draw_dir(&dir).map_err(fig_err)?;
     eprintln!(
         "peel merge: {} of {} points in {}; wrote {}, {}, {}, {}",
         summary.points,

@@ -59,13 +59,6 @@ fn solver_config(tol: &TolArgs) -> Result<Config> {
     Ok(Config::default().with_rtol(tol.rtol).with_atol(tol.atol))
 }
 
-/// The fixed point with `v` raised by `perturb` (relative): the usual start on the attractor.
-pub fn perturbed_start(model: &TapeModel, perturb: f64) -> [f64; 4] {
-    let mut y = model.fixed_point();
-    y[3] *= 1.0 + perturb;
-    y
-}
-
 fn model_of(params: Params) -> Result<TapeModel> {
     Ok(TapeModel::new(params)?)
 }
@@ -99,7 +92,7 @@ fn simulate(a: SimulateArgs) -> Result<ExitCode> {
         .map(|s| TrajectoryWriter::new(s, a.format))
         .transpose()?;
     let start = Instant::now();
-    let mut s = Rodas::new(&model, cfg, 0.0, perturbed_start(&model, a.perturb))?;
+    let mut s = Rodas::new(&model, cfg, 0.0, model.perturbed_start(a.perturb))?;
     s.set_stop_time(a.t_end)?;
     // Sample times are i·dt from the end of the transient, computed by multiplication so
     // that no rounding error accumulates over millions of samples.
@@ -236,7 +229,7 @@ fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
         &model,
         &cfg,
         0.0,
-        perturbed_start(&model, a.perturb),
+        model.perturbed_start(a.perturb),
         &settings,
         Some(&mut obs),
     )
@@ -311,7 +304,7 @@ fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
     positive("tangent-tol", a.tangent_tol)?;
     let cfg = solver_config(&a.tol)?.with_tangent_tol(a.tangent_tol, a.tangent_tol);
     let start = Instant::now();
-    let mut s = Rodas::new(&model, cfg.clone(), 0.0, perturbed_start(&model, a.perturb))?;
+    let mut s = Rodas::new(&model, cfg.clone(), 0.0, model.perturbed_start(a.perturb))?;
     let y = s.integrate_to(a.transient)?;
     let v_pull = model.params().velocity;
     let fl = floquet(

@@ -9,11 +9,11 @@ use std::time::{Duration, Instant};
 
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
+use peel_figures::diagram;
 use peel_model::Params;
 use peel_sweep::runner::{self, RunOptions};
 use peel_sweep::{
-    diagram, Class, ClassifierSettings, PointResult, Progress, SweepDefinition, SweepError,
-    SweepSummary,
+    Class, ClassifierSettings, PointResult, Progress, SweepDefinition, SweepError, SweepSummary,
 };
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -31,6 +31,15 @@ pub(crate) fn usage(msg: impl Into<String>) -> anyhow::Error {
 
 /// Errors in the user's definition or output directory exit with 2, the rest with 1.
 pub(crate) fn sweep_err(e: SweepError) -> anyhow::Error {
+    if e.is_usage() {
+        usage(e.to_string())
+    } else {
+        e.into()
+    }
+}
+
+/// Errors of the diagram: the user's (no points) exit with 2, the rest with 1.
+pub(crate) fn fig_err(e: peel_figures::FigureError) -> anyhow::Error {
     if e.is_usage() {
         usage(e.to_string())
     } else {
@@ -314,7 +323,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         print!("{}", summary.table());
         return Ok(ExitCode::SUCCESS);
     }
-    let files = diagram::draw_dir(&out_dir).map_err(sweep_err)?;
+    let files = diagram::draw_dir(&out_dir).map_err(fig_err)?;
     eprintln!(
         "peel sweep: {} points ({} computed, {} resumed) on {} threads in {}; wrote {}, {}, {}, {}",
         summary.points,
@@ -432,7 +441,7 @@ pub fn diagram(a: DiagramArgs) -> Result<ExitCode> {
     if !dir.is_dir() {
         return Err(usage(format!("{}: not a directory", dir.display())));
     }
-    let files = diagram::draw_dir(&dir).map_err(sweep_err)?;
+    let files = diagram::draw_dir(&dir).map_err(fig_err)?;
     let points = runner::read_points(&dir.join(runner::POINTS_FILE)).map_err(sweep_err)?;
     let sf = runner::read_sweep_file(&dir).ok();
     let name = sf

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-/// What can go wrong when reading a sweep definition, running a sweep or drawing its diagram.
+/// What can go wrong when reading a sweep definition, running a sweep or merging its shards.
 ///
 /// Every message is one line and names the file (and, for a bad definition, the field), so
 /// a front end can print it as it is. [`SweepError::is_usage`] tells the errors that are the
@@ -86,10 +86,7 @@ pub enum SweepError {
     /// The thread pool could not be built.
     #[error("cannot start {threads} worker threads: {message}")]
     ThreadPool { threads: usize, message: String },
-    /// Drawing the phase diagram failed.
-    #[error("cannot draw {}: {message}", path.display())]
-    Diagram { path: PathBuf, message: String },
-    /// A results directory has no points to draw or summarise.
+    /// A results directory has no points to summarise.
     #[error("{}: no points", path.display())]
     NoPoints { path: PathBuf },
 }

@@ -6,15 +6,14 @@
 //!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
 //! - [`shard`]: a deterministic, cost-balanced partition of a sweep into shards (one per
 //!   machine or Slurm array task), and [`shard::merge`] of their results.
-//! - [`diagram`]: the phase diagram (`phase-diagram.svg`, `.png`), one panel per V.
-//! - [`figures`]: trajectories sampled for plotting and the paper's figures (`peel plot`).
 //! - [`SweepError`]: the crate's one error type.
+//!
+//! Nothing here draws: the phase diagram of a results directory is `peel-figures`' job,
+//! called by the front end after [`run()`] or [`merge`].
 
 mod classify;
 pub mod definition;
-pub mod diagram;
 mod error;
-pub mod figures;
 mod result;
 pub mod runner;
 pub mod shard;

@@ -10,8 +10,8 @@ use std::time::Duration;
 use peel_model::Params;
 use peel_sweep::runner::{read_points, read_sweep_file, POINTS_FILE, SUMMARY_FILE};
 use peel_sweep::{
-    diagram, run_with, Class, ClassifierSettings, PointResult, Progress, RunOptions,
-    SweepDefinition, SweepError,
+    run_with, Class, ClassifierSettings, PointResult, Progress, RunOptions, SweepDefinition,
+    SweepError,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -390,40 +390,6 @@ fn failures_and_panics_are_recorded_and_the_sweep_goes_on() {
     );
     // The file reads back (no `null` where a number belongs).
     assert!(f.exponents.is_empty() && f.period.is_none());
-}
-
-#[test]
-fn diagram_redraws_from_points() {
-    let d = def(DEF);
-    let dir = tmp("diagram");
-    run_with(&d, &opts(&dir, 2), fake, quiet).unwrap();
-    // A torn last line is skipped by the reader of the diagram, not an error.
-    let mut text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
-    text.push_str("{\"inertia\":1e-");
-    fs::write(dir.join(POINTS_FILE), &text).unwrap();
-    let files = diagram::draw_dir(&dir).unwrap();
-    assert_eq!((files.points, files.panels), (27, 3));
-    let svg = fs::read_to_string(&files.svg).unwrap();
-    for s in [
-        "V = 1 m/s",
-        "V = 6 m/s",
-        "m (kg)",
-        "I (kg m²)",
-        "chaotic",
-        "long periodic",
-        "fixed point",
-        "failed",
-        "undecided",
-    ] {
-        assert!(svg.contains(s), "the SVG has {s:?}");
-    }
-    let png = fs::read(&files.png).unwrap();
-    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    assert!(png.len() > 10_000, "{} bytes", png.len());
-    // An empty directory has nothing to draw.
-    let empty = tmp("diagram-empty");
-    fs::create_dir_all(&empty).unwrap();
-    assert!(diagram::draw_dir(&empty).unwrap_err().is_usage());
 }
 
 #[test]

@@ -1,42 +1,28 @@
 //! The phase diagram of a sweep: one panel per pull velocity V, the I–m plane on log axes
-//! (x = m, y = I, as in the paper's Fig. 5), one symbol per class, drawn with plotters to
-//! `phase-diagram.svg` and `phase-diagram.png`.
+//! (x = m, y = I, as in the paper's Fig. 5), one symbol per class, drawn by the crate's
+//! renderer to SVG and PNG.
 //!
 //! Symbols: the paper's for its four classes (periodic ●, long periodic ×, marginally
 //! chaotic ○, chaotic ∗, the asterisk drawn as three strokes), and for the others fixed
 //! point □, quasi-periodic △, undecided ◇ (grey) and failed ■ (red). Every class is in the
 //! legend, with its count.
-//!
-//! Text is drawn with DejaVu Sans, embedded in the crate (`assets/`, with its licence), so
-//! no system font is needed.
 
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
+use peel_sweep::runner::{read_points, read_sweep_file, POINTS_FILE};
+use peel_sweep::{Class, PointResult};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 
-use crate::runner::{read_points, read_sweep_file, POINTS_FILE};
-use crate::{Class, PointResult, SweepError};
+use crate::render::{write_svg_png, DrawResult, Drawing, FONT};
+use crate::text::tick_label;
+use crate::FigureError;
 
-/// File names of the diagram.
+/// File names of the diagram in a results directory.
 pub const SVG_FILE: &str = "phase-diagram.svg";
 pub const PNG_FILE: &str = "phase-diagram.png";
 
-pub(crate) const FONT: &str = "sans-serif";
-static DEJAVU_SANS: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-
-pub(crate) fn register_font() -> Result<(), String> {
-    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
-    DONE.get_or_init(|| {
-        plotters::style::register_font(FONT, FontStyle::Normal, DEJAVU_SANS)
-            .map_err(|_| "the embedded DejaVu Sans font could not be loaded".to_string())
-    })
-    .clone()
-}
-
-/// The files written by [`draw_dir`].
+/// The files written by [`draw_dir`] and [`draw_sweep`].
 #[derive(Debug, Clone)]
 pub struct DiagramFiles {
     pub svg: PathBuf,
@@ -131,40 +117,6 @@ fn symbol<DB: DrawingBackend>(
     }
 }
 
-const SUPERSCRIPTS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-
-/// `10⁻⁵`, `3·10⁻⁵`, or plain decimals near 1.
-pub(crate) fn tick_label(v: f64) -> String {
-    if !(v.is_finite() && v > 0.0) {
-        return String::new();
-    }
-    let e = v.log10().floor();
-    let mut mant = v / 10f64.powf(e);
-    let mut e = e as i32;
-    if (mant - 10.0).abs() < 1e-6 {
-        mant = 1.0;
-        e += 1;
-    }
-    let mant_s = format!("{:.1}", mant);
-    let mant_s = mant_s.trim_end_matches(".0");
-    if (0..=1).contains(&e) {
-        let s = format!("{}", (mant * 10f64.powi(e) * 100.0).round() / 100.0);
-        return s;
-    }
-    let mut pow = String::from("10");
-    if e < 0 {
-        pow.push('⁻');
-    }
-    for d in e.unsigned_abs().to_string().bytes() {
-        pow.push(SUPERSCRIPTS[(d - b'0') as usize]);
-    }
-    if mant_s == "1" {
-        pow
-    } else {
-        format!("{mant_s}·{pow}")
-    }
-}
-
 /// The log-axis range of a set of values: padded, and holding at least one power of ten so
 /// that the axis has a labelled tick.
 fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -245,74 +197,101 @@ fn legend_layout(width: u32) -> (u32, u32) {
     (n.div_ceil(rows), rows)
 }
 
-fn render<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    points: &[PointResult],
-    title: &str,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
-    let (width, height) = root.dim_in_pixel();
-    let vs = velocities(points);
-    let n = vs.len().max(1);
-    let cols = columns(n);
-    let rows = n.div_ceil(cols);
-    let (per_row, legend_rows) = legend_layout(width);
-    let per_row = per_row as usize;
-    let legend_h = legend_rows * LEGEND_ROW_H + 16;
+/// The diagram of `points` under `title`.
+struct PhaseDiagram<'a> {
+    points: &'a [PointResult],
+    title: &'a str,
+}
 
-    let body = root.titled(title, (FONT, 22))?;
-    let (panels_area, legend_area) = body.split_vertically(height - TITLE_H - legend_h);
-    let (xlo, xhi) = log_range(points.iter().map(|p| p.mass));
-    let (ylo, yhi) = log_range(points.iter().map(|p| p.inertia));
-    let panels = panels_area.split_evenly((rows, cols));
-    let x_fmt = |v: &f64| tick_label(*v);
-    let y_fmt = |v: &f64| tick_label(*v);
-    for (k, v) in vs.iter().enumerate() {
-        let area = &panels[k];
-        let here: Vec<&PointResult> = points
-            .iter()
-            .filter(|p| p.velocity.to_bits() == v.to_bits())
-            .collect();
-        let caption = format!("V = {v} m/s ({} points)", here.len());
-        let mut chart = ChartBuilder::on(area)
-            .caption(caption, (FONT, 17))
-            .margin(10)
-            .margin_right(18)
-            .x_label_area_size(44)
-            .y_label_area_size(62)
-            .build_cartesian_2d((xlo..xhi).log_scale(), (ylo..yhi).log_scale())?;
-        chart
-            .configure_mesh()
-            .x_desc("m (kg)")
-            .y_desc("I (kg m²)")
-            .x_labels(8)
-            .y_labels(8)
-            .x_label_formatter(&x_fmt)
-            .y_label_formatter(&y_fmt)
-            .label_style((FONT, 14))
-            .axis_desc_style((FONT, 15))
-            .light_line_style(WHITE.mix(0.0))
-            .bold_line_style(BLACK.mix(0.12))
-            .draw()?;
-        let r = symbol_radius(points);
-        for p in &here {
-            let at = chart.backend_coord(&(p.mass, p.inertia));
-            symbol(&root, at, p.class, r)?;
-        }
+impl Drawing for PhaseDiagram<'_> {
+    fn size(&self) -> (u32, u32) {
+        figure_size(self.points)
     }
 
-    // The legend: every class, with its count.
+    fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        root.fill(&WHITE)?;
+        let (width, height) = root.dim_in_pixel();
+        let points = self.points;
+        let vs = velocities(points);
+        let n = vs.len().max(1);
+        let cols = columns(n);
+        let rows = n.div_ceil(cols);
+        let (per_row, legend_rows) = legend_layout(width);
+        let legend_h = legend_rows * LEGEND_ROW_H + 16;
+
+        let body = root.titled(self.title, (FONT, 22))?;
+        let (panels_area, legend_area) = body.split_vertically(height - TITLE_H - legend_h);
+        let x = log_range(points.iter().map(|p| p.mass));
+        let y = log_range(points.iter().map(|p| p.inertia));
+        let panels = panels_area.split_evenly((rows, cols));
+        for (k, v) in vs.iter().enumerate() {
+            draw_panel(&root, &panels[k], points, *v, (x, y))?;
+        }
+        draw_legend(&root, &legend_area, points, per_row as usize)?;
+        root.present()
+    }
+}
+
+/// The panel of velocity `v`: its points' symbols on the I–m axes of ranges `(x, y)`.
+fn draw_panel<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    area: &DrawingArea<DB, Shift>,
+    points: &[PointResult],
+    v: f64,
+    ((xlo, xhi), (ylo, yhi)): ((f64, f64), (f64, f64)),
+) -> DrawResult<DB> {
+    let here: Vec<&PointResult> = points
+        .iter()
+        .filter(|p| p.velocity.to_bits() == v.to_bits())
+        .collect();
+    let caption = format!("V = {v} m/s ({} points)", here.len());
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FONT, 17))
+        .margin(10)
+        .margin_right(18)
+        .x_label_area_size(44)
+        .y_label_area_size(62)
+        .build_cartesian_2d((xlo..xhi).log_scale(), (ylo..yhi).log_scale())?;
+    let x_fmt = |v: &f64| tick_label(*v);
+    let y_fmt = |v: &f64| tick_label(*v);
+    chart
+        .configure_mesh()
+        .x_desc("m (kg)")
+        .y_desc("I (kg m²)")
+        .x_labels(8)
+        .y_labels(8)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
+        .light_line_style(WHITE.mix(0.0))
+        .bold_line_style(BLACK.mix(0.12))
+        .draw()?;
+    let r = symbol_radius(points);
+    for p in &here {
+        let at = chart.backend_coord(&(p.mass, p.inertia));
+        symbol(root, at, p.class, r)?;
+    }
+    Ok(())
+}
+
+/// The legend under the panels: every class, with its count, `per_row` to a row.
+fn draw_legend<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    legend_area: &DrawingArea<DB, Shift>,
+    points: &[PointResult],
+    per_row: usize,
+) -> DrawResult<DB> {
+    let (width, _) = root.dim_in_pixel();
     let (lx0, ly0) = legend_area.get_base_pixel();
-    let items = Class::ALL.len();
-    let used_cols = per_row.min(items);
+    let used_cols = per_row.min(Class::ALL.len());
     let total_w = used_cols as i32 * LEGEND_ITEM_W as i32;
     let x_start = lx0 + ((width as i32 - total_w) / 2).max(10);
-    let _ = &legend_area;
     for (j, &c) in Class::ALL.iter().enumerate() {
         let (row, col) = ((j / per_row) as i32, (j % per_row) as i32);
         let x = x_start + col * LEGEND_ITEM_W as i32;
         let y = ly0 + 12 + row * LEGEND_ROW_H as i32 + LEGEND_ROW_H as i32 / 2;
-        symbol(&root, (x + 8, y), c, 6)?;
+        symbol(root, (x + 8, y), c, 6)?;
         let count = points.iter().filter(|p| p.class == c).count();
         let text = format!("{} ({count})", label(c));
         root.draw(&Text::new(
@@ -321,56 +300,67 @@ fn render<DB: DrawingBackend>(
             (FONT, 15).into_font().color(&BLACK),
         ))?;
     }
-    root.present()
+    Ok(())
 }
 
 /// Draws the diagram of `points` to `svg` and `png`.
-pub fn draw(points: &[PointResult], title: &str, svg: &Path, png: &Path) -> Result<(), SweepError> {
-    register_font().map_err(|message| SweepError::Diagram {
-        path: png.to_path_buf(),
-        message,
-    })?;
-    let size = figure_size(points);
-    render(
-        SVGBackend::new(svg, size).into_drawing_area(),
-        points,
-        title,
-    )
-    .map_err(|e| SweepError::Diagram {
-        path: svg.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    render(
-        BitMapBackend::new(png, size).into_drawing_area(),
-        points,
-        title,
-    )
-    .map_err(|e| SweepError::Diagram {
-        path: png.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    Ok(())
+pub fn draw(
+    points: &[PointResult],
+    title: &str,
+    svg: &Path,
+    png: &Path,
+) -> Result<(), FigureError> {
+    write_svg_png(&PhaseDiagram { points, title }, svg, png)
+}
+
+/// Draws the diagram of the sweep in `dir` to `out/<stem>.svg` and `.png`, titled with the
+/// sweep's name.
+fn draw_named(
+    dir: &Path,
+    points: &[PointResult],
+    out: &Path,
+    stem: &str,
+) -> Result<DiagramFiles, FigureError> {
+    let title = format!(
+        "{}: phase diagram in the I–m plane ({} points)",
+        sweep_name(dir),
+        points.len()
+    );
+    let files = DiagramFiles {
+        svg: out.join(format!("{stem}.svg")),
+        png: out.join(format!("{stem}.png")),
+        points: points.len(),
+        panels: velocities(points).len(),
+    };
+    draw(points, &title, &files.svg, &files.png)?;
+    Ok(files)
 }
 
 /// Redraws `phase-diagram.svg` and `.png` of a results directory from its `points.jsonl`
 /// (nothing is recomputed; a torn last line is skipped). The title is the sweep's name from
 /// `sweep.json`, or the directory's name.
-pub fn draw_dir(dir: &Path) -> Result<DiagramFiles, SweepError> {
+pub fn draw_dir(dir: &Path) -> Result<DiagramFiles, FigureError> {
     let points_path = dir.join(POINTS_FILE);
     let points = read_points(&points_path)?;
     if points.is_empty() {
-        return Err(SweepError::NoPoints { path: points_path });
+        return Err(FigureError::NoPoints { path: points_path });
     }
-    let title = title_of(dir, &points);
-    let svg = dir.join(SVG_FILE);
-    let png = dir.join(PNG_FILE);
-    draw(&points, &title, &svg, &png)?;
-    Ok(DiagramFiles {
-        svg,
-        png,
-        points: points.len(),
-        panels: velocities(&points).len(),
-    })
+    draw_named(dir, &points, dir, "phase-diagram")
+}
+
+/// The diagram of the sweep in `dir` as a figure, `out/<stem>.svg` and `.png` (creating
+/// `out`); `None` when `dir` has no points.
+pub fn draw_sweep(dir: &Path, out: &Path, stem: &str) -> Result<Option<DiagramFiles>, FigureError> {
+    let path = dir.join(POINTS_FILE);
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let points = read_points(&path)?;
+    if points.is_empty() {
+        return Ok(None);
+    }
+    std::fs::create_dir_all(out).map_err(|e| FigureError::io("create", out, e))?;
+    draw_named(dir, &points, out, stem).map(Some)
 }
 
 /// The sweep's name: the `name` of `DIR/sweep.json`, else the directory's name.
@@ -387,30 +377,9 @@ pub fn sweep_name(dir: &Path) -> String {
         .unwrap_or_else(|| "sweep".into())
 }
 
-/// `"<name>: phase diagram (N points)"`.
-fn title_of(dir: &Path, points: &[PointResult]) -> String {
-    let name = sweep_name(dir);
-    format!(
-        "{name}: phase diagram in the I–m plane ({} points)",
-        points.len()
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn tick_labels() {
-        assert_eq!(tick_label(1e-5), "10⁻⁵");
-        assert_eq!(tick_label(1.0000000000000002e-3), "10⁻³");
-        assert_eq!(tick_label(9.999999999999998e-3), "10⁻²");
-        assert_eq!(tick_label(3e-4), "3·10⁻⁴");
-        assert_eq!(tick_label(1.0), "1");
-        assert_eq!(tick_label(0.1), "10⁻¹");
-        assert_eq!(tick_label(20.0), "20");
-        assert_eq!(tick_label(100.0), "10²");
-    }
 
     #[test]
     fn ranges_hold_a_decade() {
