@@ -1,26 +1,12 @@
 //! `peel`: the command-line front end. Raw flags are turned into validated settings in
-//! [`cli`], then the library crates do the work; errors are mapped to exit codes here only.
+//! [`cli`], the commands in [`cmd`] call the library crates, and [`report`] maps errors to
+//! exit codes (2 for the user's, 1 for failures).
 
 mod cli;
-mod cluster_cmd;
-mod commands;
-mod output;
-mod plot_cmd;
-mod sweep_cmd;
+mod cmd;
+mod report;
 
 use std::process::ExitCode;
-
-/// An error in what the user asked for (flags, parameters, files): exit code 2.
-#[derive(Debug)]
-pub struct UsageError(pub String);
-
-impl std::fmt::Display for UsageError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for UsageError {}
 
 fn main() -> ExitCode {
     let args = match cli::parse() {
@@ -32,14 +18,8 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    match commands::run(args) {
+    match cmd::run(args) {
         Ok(code) => code,
-        Err(e) => {
-            let usage = e.downcast_ref::<UsageError>().is_some()
-                || e.downcast_ref::<peel_model::ModelError>().is_some();
-            let msg = format!("{e:#}");
-            eprintln!("peel: {}", msg.lines().next().unwrap_or(""));
-            ExitCode::from(if usage { 2 } else { 1 })
-        }
+        Err(e) => report::fail(&e),
     }
 }

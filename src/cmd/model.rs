@@ -1,4 +1,5 @@
-//! One function per subcommand: validated settings in, library calls, output out.
+//! `peel simulate`, `peel stability`, `peel lyapunov` and `peel floquet`: one point of the
+//! model, integrated or analysed.
 
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -8,63 +9,19 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use peel_lyapunov::{floquet, spectrum, Settings};
-use peel_model::{Params, TapeModel};
+use peel_model::TapeModel;
 use peel_solver::events::Direction;
-use peel_solver::{Config, Rodas, StepOutcome};
+use peel_solver::{Rodas, StepOutcome};
 use serde_json::json;
 
-use crate::cli::{Cli, Command, FloquetArgs, LyapunovArgs, SimulateArgs, StabilityArgs, TolArgs};
-use crate::output::TrajectoryWriter;
-use crate::UsageError;
+use super::writer::TrajectoryWriter;
+use crate::cli::{
+    non_negative, perturb, positive, FloquetArgs, LyapunovArgs, SimulateArgs, StabilityArgs,
+};
+use crate::report::{fig_err, usage};
 
-pub fn run(cli: Cli) -> Result<ExitCode> {
-    match cli.command {
-        Command::Simulate(a) => simulate(a),
-        Command::Stability(a) => stability(a),
-        Command::Lyapunov(a) => lyapunov(a),
-        Command::Floquet(a) => floquet_cmd(a),
-        Command::Classify(a) => crate::sweep_cmd::classify_cmd(a),
-        Command::Sweep(a) => crate::sweep_cmd::sweep(a),
-        Command::Check(a) => crate::sweep_cmd::check(a),
-        Command::Diagram(a) => crate::sweep_cmd::diagram(a),
-        Command::Merge(a) => crate::cluster_cmd::merge(a),
-        Command::Slurm(a) => crate::cluster_cmd::slurm(a),
-        Command::Plot(a) => crate::plot_cmd::run(a),
-    }
-}
-
-fn usage(msg: impl Into<String>) -> anyhow::Error {
-    UsageError(msg.into()).into()
-}
-
-fn positive(name: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(usage(format!("--{name} must be finite and > 0, got {v}")))
-    }
-}
-
-fn non_negative(name: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(usage(format!("--{name} must be finite and >= 0, got {v}")))
-    }
-}
-
-fn solver_config(tol: &TolArgs) -> Result<Config> {
-    positive("rtol", tol.rtol)?;
-    non_negative("atol", tol.atol)?;
-    Ok(Config::default().with_rtol(tol.rtol).with_atol(tol.atol))
-}
-
-fn model_of(params: Params) -> Result<TapeModel> {
-    Ok(TapeModel::new(params)?)
-}
-
-fn simulate(a: SimulateArgs) -> Result<ExitCode> {
-    let model = model_of(a.point.params()?)?;
+pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
+    let model = TapeModel::new(a.point.params()?)?;
     positive("t-end", a.t_end)?;
     positive("dt", a.dt)?;
     non_negative("transient", a.transient)?;
@@ -74,13 +31,8 @@ fn simulate(a: SimulateArgs) -> Result<ExitCode> {
             a.transient, a.t_end
         )));
     }
-    if !a.perturb.is_finite() || a.perturb <= -1.0 {
-        return Err(usage(format!(
-            "--perturb must be finite and > -1, got {}",
-            a.perturb
-        )));
-    }
-    let cfg = solver_config(&a.tol)?;
+    perturb(a.perturb)?;
+    let cfg = a.tol.config()?;
     let sink: Option<Box<dyn Write>> = match (&a.out, a.json) {
         (Some(p), _) => Some(Box::new(BufWriter::new(
             File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
@@ -146,8 +98,8 @@ fn simulate(a: SimulateArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn stability(a: StabilityArgs) -> Result<ExitCode> {
-    let model = model_of(a.point.params()?)?;
+pub fn stability(a: StabilityArgs) -> Result<ExitCode> {
+    let model = TapeModel::new(a.point.params()?)?;
     let st = model.stability()?;
     if a.json {
         let fp = st.fixed_point;
@@ -195,12 +147,14 @@ fn progress_bar(quiet: bool, len: u64) -> ProgressBar {
     pb
 }
 
-fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
-    let model = model_of(a.point.params()?)?;
+pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
+    let model = TapeModel::new(a.point.params()?)?;
     positive("t-end", a.t_end)?;
     positive("tangent-tol", a.tangent_tol)?;
     non_negative("history-dt", a.history_dt)?;
-    let cfg = solver_config(&a.tol)?
+    let cfg = a
+        .tol
+        .config()?
         .with_tangent_tol(a.tangent_tol, a.tangent_tol)
         .with_tangent_error_control(!a.no_tangent_control);
     let settings = Settings {
@@ -240,22 +194,7 @@ fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
     pb.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     if let Some(p) = &a.history {
-        let mut w = BufWriter::new(
-            File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
-        );
-        write!(w, "t")?;
-        for j in 0..a.k {
-            write!(w, ",lambda{}", j + 1)?;
-        }
-        writeln!(w)?;
-        for h in &sp.history {
-            write!(w, "{:e}", h.t)?;
-            for l in &h.exponents {
-                write!(w, ",{l:e}")?;
-            }
-            writeln!(w)?;
-        }
-        w.flush()?;
+        peel_figures::write_csv(p, a.k, &sp.history).map_err(fig_err)?;
     }
     if a.json {
         println!(
@@ -297,12 +236,15 @@ fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
-    let model = model_of(a.point.params()?)?;
+pub fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
+    let model = TapeModel::new(a.point.params()?)?;
     positive("t-max", a.t_max)?;
     non_negative("transient", a.transient)?;
     positive("tangent-tol", a.tangent_tol)?;
-    let cfg = solver_config(&a.tol)?.with_tangent_tol(a.tangent_tol, a.tangent_tol);
+    let cfg = a
+        .tol
+        .config()?
+        .with_tangent_tol(a.tangent_tol, a.tangent_tol);
     let start = Instant::now();
     let mut s = Rodas::new(&model, cfg.clone(), 0.0, model.perturbed_start(a.perturb))?;
     let y = s.integrate_to(a.transient)?;

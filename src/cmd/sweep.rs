@@ -1,8 +1,9 @@
 //! `peel classify`, `peel sweep`, `peel check` and `peel diagram`: the front end of
-//! peel-sweep (`peel merge` and `peel slurm` are in `cluster_cmd`).
+//! peel-sweep (`peel merge` and `peel slurm` are in `cluster`); the diagram is drawn by
+//! peel-figures once a sweep has run.
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -12,57 +13,16 @@ use indicatif::{ProgressBar, ProgressStyle};
 use peel_figures::diagram;
 use peel_model::Params;
 use peel_sweep::runner::{self, RunOptions};
-use peel_sweep::{
-    Class, ClassifierSettings, PointResult, Progress, SweepDefinition, SweepError, SweepSummary,
-};
+use peel_sweep::{Class, ClassifierSettings, PointResult, Progress, SweepDefinition, SweepSummary};
 use rayon::prelude::*;
 use serde::Deserialize;
 
-use crate::cli::{CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
-use crate::UsageError;
+use crate::cli::{classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
+use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelStyle};
 
 /// The default sweep of `peel sweep` without a FILE.
-const QUICK_SWEEP: &str = include_str!("../sweeps/quick.json");
+const QUICK_SWEEP: &str = include_str!("../../sweeps/quick.json");
 const QUICK_SWEEP_NAME: &str = "sweeps/quick.json (built in)";
-
-pub(crate) fn usage(msg: impl Into<String>) -> anyhow::Error {
-    UsageError(msg.into()).into()
-}
-
-/// Errors in the user's definition or output directory exit with 2, the rest with 1.
-pub(crate) fn sweep_err(e: SweepError) -> anyhow::Error {
-    if e.is_usage() {
-        usage(e.to_string())
-    } else {
-        e.into()
-    }
-}
-
-/// Errors of the diagram: the user's (no points) exit with 2, the rest with 1.
-pub(crate) fn fig_err(e: peel_figures::FigureError) -> anyhow::Error {
-    if e.is_usage() {
-        usage(e.to_string())
-    } else {
-        e.into()
-    }
-}
-
-fn threads_of(t: Option<usize>) -> Result<usize> {
-    match t {
-        None => Ok(0),
-        Some(0) => Err(usage("--threads must be at least 1")),
-        Some(n) => Ok(n),
-    }
-}
-
-fn settings_of(path: Option<&Path>) -> Result<ClassifierSettings> {
-    let Some(path) = path else {
-        return Ok(ClassifierSettings::default());
-    };
-    let text =
-        std::fs::read_to_string(path).map_err(|e| usage(format!("{}: {e}", path.display())))?;
-    serde_json::from_str(&text).map_err(|e| usage(format!("{}: {e}", path.display())))
-}
 
 /// The test-only classifier behind the hidden `--fake-classify-ms N`: sleeps N ms, then
 /// returns a synthetic result that depends only on the point (fixed point outside the
@@ -151,13 +111,9 @@ fn evidence(r: &PointResult) -> Vec<String> {
     out
 }
 
-pub(crate) fn point_label(i: f64, m: f64, v: f64) -> String {
-    format!("I = {i:e} kg m², m = {m:e} kg, V = {v} m/s")
-}
-
 pub fn classify_cmd(a: ClassifyArgs) -> Result<ExitCode> {
     let params = a.point.params()?;
-    let settings = settings_of(a.settings.as_deref())?;
+    let settings = classifier_settings(a.settings.as_deref())?;
     let start = Instant::now();
     let mut r = peel_sweep::classify(&params, &settings);
     if r.wall_s == 0.0 {
@@ -168,7 +124,7 @@ pub fn classify_cmd(a: ClassifyArgs) -> Result<ExitCode> {
     } else {
         println!(
             "{}: {}",
-            point_label(r.inertia, r.mass, r.velocity),
+            point_label(r.inertia, r.mass, r.velocity, LabelStyle::Exact),
             r.class
         );
         for l in evidence(&r) {
@@ -178,23 +134,14 @@ pub fn classify_cmd(a: ClassifyArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-pub(crate) fn fmt_duration(s: f64) -> String {
-    let s = s.max(0.0).round() as u64;
-    match s {
-        0..=59 => format!("{s}s"),
-        60..=3599 => format!("{}m{:02}s", s / 60, s % 60),
-        _ => format!("{}h{:02}m", s / 3600, (s % 3600) / 60),
-    }
-}
-
 pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
     let def = match &a.file {
         Some(f) => SweepDefinition::from_file(f),
         None => SweepDefinition::from_json_str(QUICK_SWEEP, QUICK_SWEEP_NAME),
     }
     .map_err(sweep_err)?;
-    let threads = threads_of(a.threads)?;
-    let shard = crate::cluster_cmd::shard_of(a.shard.as_deref())?;
+    let threads = threads(a.threads)?;
+    let shard = a.shard()?;
     if let (Some((s, from)), true) = (shard, a.force_new) {
         return Err(usage(format!(
             "--force-new cannot be used for shard {s} (from {from}): the other shards share \
@@ -288,7 +235,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
                     "peel sweep: [{}/{}] {}: {} ({:.1} s); ETA {}; {}",
                     p.done,
                     p.total,
-                    point_label(r.inertia, r.mass, r.velocity),
+                    point_label(r.inertia, r.mass, r.velocity, LabelStyle::Exact),
                     r.class,
                     r.wall_s,
                     fmt_duration(eta),
@@ -366,8 +313,8 @@ pub fn check(a: CheckArgs) -> Result<ExitCode> {
             .map_err(|e| usage(format!("{}: entry {j}: {e}", path.display())))?;
         params.push(p);
     }
-    let settings = settings_of(a.settings.as_deref())?;
-    let threads = threads_of(a.threads)?;
+    let settings = classifier_settings(a.settings.as_deref())?;
+    let threads = threads(a.threads)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .stack_size(16 << 20)
@@ -395,7 +342,7 @@ pub fn check(a: CheckArgs) -> Result<ExitCode> {
                 eprintln!(
                     "peel check: [{}/{n}] {}: {} ({:.1} s)",
                     *d,
-                    point_label(p.inertia, p.mass, p.velocity),
+                    point_label(p.inertia, p.mass, p.velocity, LabelStyle::Exact),
                     r.class,
                     r.wall_s
                 );
@@ -412,7 +359,7 @@ pub fn check(a: CheckArgs) -> Result<ExitCode> {
         println!(
             "{} {}: expected {}, found {}  [{}]",
             if ok { "ok      " } else { "MISMATCH" },
-            point_label(k.inertia, k.mass, k.velocity),
+            point_label(k.inertia, k.mass, k.velocity, LabelStyle::Exact),
             k.expected,
             r.class,
             k.source

@@ -8,10 +8,10 @@ use anyhow::{bail, Context, Result};
 use peel_figures::diagram;
 use peel_sweep::runner::{self, POINTS_FILE, SUMMARY_FILE, SWEEP_FILE};
 use peel_sweep::shard::{self, MAX_SHARDS};
-use peel_sweep::{Shard, SweepDefinition, SweepError};
+use peel_sweep::{SweepDefinition, SweepError};
 
 use crate::cli::{MergeArgs, SlurmArgs};
-use crate::sweep_cmd::{fig_err, fmt_duration, point_label, sweep_err, usage};
+use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelStyle};
 
 /// The directory of the generated scripts and the job logs, inside the results directory.
 pub const SLURM_DIR: &str = "slurm";
@@ -59,7 +59,7 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
         for c in &report.conflicts {
             eprintln!(
                 "peel merge: CONFLICT {}: different results in {} and {}",
-                point_label(c.inertia, c.mass, c.velocity),
+                point_label(c.inertia, c.mass, c.velocity, LabelStyle::Exact),
                 c.first.display(),
                 c.second.display()
             );
@@ -95,7 +95,7 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
         for m in &report.missing {
             eprintln!(
                 "peel merge:   {}{}",
-                point_label(m.inertia, m.mass, m.velocity),
+                point_label(m.inertia, m.mass, m.velocity, LabelStyle::Exact),
                 m.shard.map(|s| format!(" (shard {s})")).unwrap_or_default()
             );
         }
@@ -450,18 +450,6 @@ fn write_executable(path: &Path, text: &str) -> Result<()> {
             .with_context(|| format!("cannot make {} executable", path.display()))?;
     }
     Ok(())
-}
-
-/// The shard of this run: `--shard I/N`, else the Slurm array task's, else none.
-pub fn shard_of(flag: Option<&str>) -> Result<Option<(Shard, &'static str)>> {
-    if let Some(s) = flag {
-        return Shard::parse(s)
-            .map(|s| Some((s, "--shard")))
-            .map_err(|e| usage(format!("--shard {s}: {e}")));
-    }
-    Shard::from_slurm_env(|k| std::env::var(k).ok())
-        .map(|s| s.map(|s| (s, "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT")))
-        .map_err(usage)
 }
 
 #[cfg(test)]

@@ -1,0 +1,61 @@
+//! The command line (clap), split by command family, and its validation into the settings
+//! the libraries take: a point into `Params`, the constants into `Constants`, the
+//! tolerances into a solver `Config`, each checked once, here.
+
+mod cluster;
+mod model;
+mod plot;
+mod point;
+mod sweep;
+
+use clap::{Parser, Subcommand};
+
+pub use cluster::{MergeArgs, SlurmArgs};
+pub use model::{FloquetArgs, Format, LyapunovArgs, SimulateArgs, StabilityArgs};
+pub use plot::{
+    DaeArgs, ForceArgs, HistoryArgs, PaperArgs, PhaseArgs, PlotArgs, PlotCommand, SweepPlotArgs,
+};
+pub use point::{non_negative, perturb, positive};
+pub use sweep::{classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "peel",
+    version,
+    about = "Stick-slip dynamics of adhesive-tape peeling (De & Ananthakrishna 2005): integrate, Lyapunov spectra, phase diagrams"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Integrate the model at one (I, m, V) and stream the trajectory.
+    Simulate(SimulateArgs),
+    /// The steady-peeling fixed point, its eigenvalues, and whether it is stable.
+    Stability(StabilityArgs),
+    /// Lyapunov spectrum by QR of the tangent flow.
+    Lyapunov(LyapunovArgs),
+    /// Floquet multipliers and exponents of a periodic orbit.
+    Floquet(FloquetArgs),
+    /// Classify one (I, m, V) point: fixed point, periodic, chaotic, ...
+    Classify(ClassifyArgs),
+    /// Classify every point of a sweep definition in parallel (resumable) and draw the phase diagram.
+    Sweep(SweepArgs),
+    /// Classify the points of a file of known answers and compare.
+    Check(CheckArgs),
+    /// Redraw the phase diagram of a results directory from its points.jsonl.
+    Diagram(DiagramArgs),
+    /// Merge the shards (points.<I>.jsonl) of a results directory into points.jsonl, the summary and the diagram.
+    Merge(MergeArgs),
+    /// Write (and with --submit, submit) a Slurm job array that runs a sweep as shards, and its merge.
+    Slurm(SlurmArgs),
+    /// Figures of the paper, for any point or sweep: force, phase, lyapunov-history, dae, diagram, paper.
+    Plot(PlotArgs),
+}
+
+/// Parses the command line.
+pub fn parse() -> Result<Cli, clap::Error> {
+    Cli::try_parse()
+}

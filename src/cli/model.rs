@@ -1,0 +1,119 @@
+//! The flags of `peel simulate`, `peel stability`, `peel lyapunov` and `peel floquet`.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+
+use super::point::{PointArgs, TolArgs};
+
+/// How `peel simulate` writes the trajectory.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    Csv,
+    Jsonl,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub point: PointArgs,
+    /// End time (s).
+    #[arg(long, default_value_t = 100.0)]
+    pub t_end: f64,
+    /// Time discarded before output starts (s).
+    #[arg(long, default_value_t = 0.0)]
+    pub transient: f64,
+    /// Output sampling interval (s), from the dense output.
+    #[arg(long, default_value_t = 1e-3)]
+    pub dt: f64,
+    /// Relative perturbation of v at the fixed point, the initial state.
+    #[arg(long, default_value_t = 0.01)]
+    pub perturb: f64,
+    #[command(flatten)]
+    pub tol: TolArgs,
+    /// Trajectory file (default: standard output, unless --json).
+    #[arg(long, short = 'o')]
+    pub out: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
+    /// Print the solver statistics as one JSON object on standard output.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    #[command(flatten)]
+    pub point: PointArgs,
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct LyapunovArgs {
+    #[command(flatten)]
+    pub point: PointArgs,
+    /// Measured time (s) after the transients.
+    #[arg(long, default_value_t = 1000.0)]
+    pub t_end: f64,
+    /// State-only transient (s).
+    #[arg(long, default_value_t = 100.0)]
+    pub transient: f64,
+    /// Tangent transient (s): tangents align before they are counted.
+    #[arg(long, default_value_t = 10.0)]
+    pub tangent_transient: f64,
+    /// Number of exponents.
+    #[arg(long, short = 'k', default_value_t = 4)]
+    pub k: usize,
+    /// Re-orthonormalisation interval (s); 0 = every step.
+    #[arg(long, default_value_t = 0.0)]
+    pub tau: f64,
+    /// Blocks for the standard errors.
+    #[arg(long, default_value_t = 20)]
+    pub blocks: usize,
+    #[command(flatten)]
+    pub tol: TolArgs,
+    /// Relative (and absolute) tolerance of the tangent columns.
+    #[arg(long, default_value_t = 1e-6)]
+    pub tangent_tol: f64,
+    /// Leave the tangent columns out of the error control (wrong where stiff; for comparison).
+    #[arg(long)]
+    pub no_tangent_control: bool,
+    /// Relative perturbation of v at the fixed point, the initial state.
+    #[arg(long, default_value_t = 0.01)]
+    pub perturb: f64,
+    /// Write the running estimates (CSV: t,lambda1,...).
+    #[arg(long)]
+    pub history: Option<PathBuf>,
+    /// Interval of the running estimates in --history (s).
+    #[arg(long, default_value_t = 1.0)]
+    pub history_dt: f64,
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct FloquetArgs {
+    #[command(flatten)]
+    pub point: PointArgs,
+    /// Transient before the orbit is followed (s).
+    #[arg(long, default_value_t = 100.0)]
+    pub transient: f64,
+    /// Section crossings (v = V, upward) per period.
+    #[arg(long, default_value_t = 1)]
+    pub crossings: usize,
+    /// Longest time to wait for the crossings (s).
+    #[arg(long, default_value_t = 1000.0)]
+    pub t_max: f64,
+    #[command(flatten)]
+    pub tol: TolArgs,
+    #[arg(long, default_value_t = 1e-8)]
+    pub tangent_tol: f64,
+    #[arg(long, default_value_t = 0.01)]
+    pub perturb: f64,
+    #[arg(long)]
+    pub json: bool,
+}

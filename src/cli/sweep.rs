@@ -1,0 +1,105 @@
+//! The flags of `peel classify`, `peel sweep`, `peel check` and `peel diagram`, and their
+//! validation: the thread count, the shard, the classifier settings.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use peel_sweep::{ClassifierSettings, Shard};
+
+use super::point::PointArgs;
+use crate::report::UsageError;
+
+#[derive(Debug, Args)]
+pub struct ClassifyArgs {
+    #[command(flatten)]
+    pub point: PointArgs,
+    /// Classifier settings (JSON object; missing fields take their defaults).
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<PathBuf>,
+    /// Print the result as one JSON object (the keys of a points.jsonl line).
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Sweep definition (JSON); default: the built-in sweeps/quick.json.
+    pub file: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, short = 'j', value_name = "N")]
+    pub threads: Option<usize>,
+    /// Plain log lines instead of the progress bar.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+    /// Output directory (default: the definition's `output`, else results/<name>).
+    #[arg(long, short = 'o', value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Move an existing output directory aside (to DIR.old-N) and start afresh.
+    #[arg(long)]
+    pub force_new: bool,
+    /// Classify only shard I of N (0-based, 0 <= I < N) into DIR/points.<I>.jsonl; combine
+    /// the shards with `peel merge DIR`. Default: from SLURM_ARRAY_TASK_ID and
+    /// SLURM_ARRAY_TASK_COUNT when both are set (an --array=0-(N-1) job array).
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Testing only: replace the classifier by a fake that sleeps N ms per point and
+    /// returns a synthetic, deterministic result.
+    #[arg(long, hide = true, value_name = "N")]
+    pub fake_classify_ms: Option<u64>,
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Known points: a JSON list of {inertia, mass, velocity, expected, source}.
+    #[arg(default_value = "tests/known.json")]
+    pub file: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long, short = 'j', value_name = "N")]
+    pub threads: Option<usize>,
+    /// Classifier settings (JSON object; missing fields take their defaults).
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<PathBuf>,
+    /// Testing only: the fake classifier of `peel sweep --fake-classify-ms`.
+    #[arg(long, hide = true, value_name = "N")]
+    pub fake_classify_ms: Option<u64>,
+}
+
+#[derive(Debug, Args)]
+pub struct DiagramArgs {
+    /// Results directory (with points.jsonl).
+    pub dir: PathBuf,
+}
+
+/// `--threads`: `None` for all cores (0 to the runner), else at least 1.
+pub fn threads(t: Option<usize>) -> Result<usize, UsageError> {
+    match t {
+        None => Ok(0),
+        Some(0) => Err(UsageError("--threads must be at least 1".into())),
+        Some(n) => Ok(n),
+    }
+}
+
+/// `--settings FILE`: the classifier's settings, missing fields at their defaults.
+pub fn classifier_settings(path: Option<&Path>) -> Result<ClassifierSettings, UsageError> {
+    let Some(path) = path else {
+        return Ok(ClassifierSettings::default());
+    };
+    let bad = |e: &dyn std::fmt::Display| UsageError(format!("{}: {e}", path.display()));
+    let text = std::fs::read_to_string(path).map_err(|e| bad(&e))?;
+    serde_json::from_str(&text).map_err(|e| bad(&e))
+}
+
+impl SweepArgs {
+    /// The shard of this run: `--shard I/N`, else the Slurm array task's, else none; with
+    /// where it came from.
+    pub fn shard(&self) -> Result<Option<(Shard, &'static str)>, UsageError> {
+        if let Some(s) = &self.shard {
+            return Shard::parse(s)
+                .map(|s| Some((s, "--shard")))
+                .map_err(|e| UsageError(format!("--shard {s}: {e}")));
+        }
+        Shard::from_slurm_env(|k| std::env::var(k).ok())
+            .map(|s| s.map(|s| (s, "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT")))
+            .map_err(UsageError)
+    }
+}

@@ -1,0 +1,76 @@
+//! How the front end reports: usage errors (exit code 2) against failures (exit code 1),
+//! durations, and point labels.
+
+use std::process::ExitCode;
+
+use peel_figures::FigureError;
+use peel_sweep::SweepError;
+
+pub use peel_figures::{point_label, LabelStyle};
+
+/// An error in what the user asked for (flags, parameters, files): exit code 2.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// A usage error with this message.
+pub fn usage(msg: impl Into<String>) -> anyhow::Error {
+    UsageError(msg.into()).into()
+}
+
+/// Errors in the user's definition or output directory exit with 2, the rest with 1.
+pub fn sweep_err(e: SweepError) -> anyhow::Error {
+    if e.is_usage() {
+        usage(e.to_string())
+    } else {
+        e.into()
+    }
+}
+
+/// A figure's bad settings, parameters or inputs exit with 2, the rest with 1.
+pub fn fig_err(e: FigureError) -> anyhow::Error {
+    if e.is_usage() {
+        usage(e.to_string())
+    } else {
+        e.into()
+    }
+}
+
+/// Prints the first line of `e` after `peel: ` and gives its exit code: 2 for a usage error
+/// or a parameter the model refused, else 1.
+pub fn fail(e: &anyhow::Error) -> ExitCode {
+    let usage = e.downcast_ref::<UsageError>().is_some()
+        || e.downcast_ref::<peel_model::ModelError>().is_some();
+    let msg = format!("{e:#}");
+    eprintln!("peel: {}", msg.lines().next().unwrap_or(""));
+    ExitCode::from(if usage { 2 } else { 1 })
+}
+
+/// `42s`, `3m05s`, `2h10m`.
+pub fn fmt_duration(s: f64) -> String {
+    let s = s.max(0.0).round() as u64;
+    match s {
+        0..=59 => format!("{s}s"),
+        60..=3599 => format!("{}m{:02}s", s / 60, s % 60),
+        _ => format!("{}h{:02}m", s / 3600, (s % 3600) / 60),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations() {
+        assert_eq!(fmt_duration(42.4), "42s");
+        assert_eq!(fmt_duration(185.0), "3m05s");
+        assert_eq!(fmt_duration(7800.0), "2h10m");
+    }
+}
