@@ -341,6 +341,53 @@ fn classify_json_has_the_points_jsonl_keys() {
 }
 
 #[test]
+fn negative_values_reach_the_validator() {
+    // A negative number after a flag is its value, not a flag: the check that names the
+    // problem answers, in one line, with exit code 2.
+    for (args, needle) in [
+        (
+            &["classify", "-I", "1e-2", "-m", "0.1", "-V", "-1"][..],
+            "invalid velocity V = -1",
+        ),
+        (
+            &["classify", "--inertia", "-1e-3", "-m", "0.1", "-V", "1"][..],
+            "invalid inertia I = -0.001",
+        ),
+        (
+            &[
+                "simulate",
+                "-I",
+                "1e-2",
+                "-m",
+                "0.1",
+                "-V",
+                "1",
+                "--perturb",
+                "-2",
+            ][..],
+            "--perturb must be finite and > -1, got -2",
+        ),
+        (
+            &["plot", "force", "-V", "1,-4", "--v-max", "12"][..],
+            "invalid velocity V = -4",
+        ),
+        (
+            &["plot", "force", "--v-max", "-12"][..],
+            "--v-max must be finite and > 0, got -12",
+        ),
+    ] {
+        let o = peel(args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");
+        assert!(
+            err.starts_with("peel: ") && err.contains(needle),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
 fn check_compares_with_known_answers() {
     let dir = tmp("check");
     let good = write(

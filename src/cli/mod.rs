@@ -1,6 +1,10 @@
 //! The command line (clap), split by command family, and its validation into the settings
 //! the libraries take: a point into `Params`, the constants into `Constants`, the
 //! tolerances into a solver `Config`, each checked once, here.
+//!
+//! Every option that takes a value accepts a negative number as that value (`-V -1`,
+//! `-I -1e-3`), so that it reaches the check that names the problem, rather than clap taking
+//! it for a flag.
 
 mod cluster;
 mod model;
@@ -8,7 +12,9 @@ mod plot;
 mod point;
 mod sweep;
 
-use clap::{Parser, Subcommand};
+use std::any::TypeId;
+
+use clap::{Command as ClapCommand, CommandFactory, FromArgMatches, Parser, Subcommand};
 
 pub use cluster::{MergeArgs, SlurmArgs};
 pub use model::{FloquetArgs, Format, LyapunovArgs, SimulateArgs, StabilityArgs};
@@ -57,5 +63,24 @@ pub enum Command {
 
 /// Parses the command line.
 pub fn parse() -> Result<Cli, clap::Error> {
-    Cli::try_parse()
+    let mut cmd = negative_numbers(Cli::command());
+    let mut matches = cmd.try_get_matches_from_mut(std::env::args_os())?;
+    Cli::from_arg_matches_mut(&mut matches).map_err(|e| e.format(&mut cmd))
+}
+
+/// `cmd` with every option that takes a value, in every subcommand, accepting a negative
+/// number as its value. Options of real numbers accept any value that starts with `-`:
+/// clap's test for a negative number knows no negative exponent (`-1e-3`), and their parser
+/// still refuses what is not a number.
+fn negative_numbers(cmd: ClapCommand) -> ClapCommand {
+    cmd.mut_args(|a| {
+        if !a.get_action().takes_values() {
+            a
+        } else if a.get_value_parser().type_id() == TypeId::of::<f64>() {
+            a.allow_hyphen_values(true)
+        } else {
+            a.allow_negative_numbers(true)
+        }
+    })
+    .mut_subcommands(negative_numbers)
 }
