@@ -113,6 +113,7 @@ pub(crate) fn draw_plot<DB: DrawingBackend>(
     }
 }
 
+/// The mesh, the series, the legend and the notes of `plot` on `chart`, inside `area`.
 fn fill<'a, DB, X, Y>(
     area: &DrawingArea<DB, Shift>,
     band: Band,
@@ -144,6 +145,47 @@ where
         .light_line_style(WHITE.mix(0.0))
         .bold_line_style(BLACK.mix(0.08))
         .draw()?;
+    if draw_series(&mut chart, plot)? {
+        let (plot_w, _) = chart.plotting_area().dim_in_pixel();
+        chart
+            .configure_series_labels()
+            .position(match (plot.legend, band.legend_top) {
+                (Corner::UpperRight, Some(top)) => {
+                    SeriesLabelPosition::Coordinate(plot_w as i32 - band.legend_w - 5, top)
+                }
+                (Corner::UpperRight, None) => SeriesLabelPosition::UpperRight,
+                (Corner::LowerRight, _) => SeriesLabelPosition::LowerRight,
+            })
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .label_font((FONT, 13))
+            .draw()?;
+    }
+    if !plot.notes.is_empty() {
+        let (ax, ay) = area.get_base_pixel();
+        let (px, py) = chart.plotting_area().get_base_pixel();
+        let (x, y) = (px - ax + 8, py - ay + 6);
+        for (j, line) in plot.notes.iter().enumerate() {
+            area.draw(&Text::new(
+                line.clone(),
+                (x, y + (LINE_H as usize * j) as i32),
+                (FONT, 13).into_font().color(&BLACK),
+            ))?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws the series of `plot` on `chart`, each in its style; whether any is in the legend.
+fn draw_series<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    plot: &Plot,
+) -> Result<bool, DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
     let mut legend = false;
     for s in &plot.series {
         let col = rgb(s.colour);
@@ -192,33 +234,5 @@ where
             legend = true;
         }
     }
-    if legend {
-        let (plot_w, _) = chart.plotting_area().dim_in_pixel();
-        chart
-            .configure_series_labels()
-            .position(match (plot.legend, band.legend_top) {
-                (Corner::UpperRight, Some(top)) => {
-                    SeriesLabelPosition::Coordinate(plot_w as i32 - band.legend_w - 5, top)
-                }
-                (Corner::UpperRight, None) => SeriesLabelPosition::UpperRight,
-                (Corner::LowerRight, _) => SeriesLabelPosition::LowerRight,
-            })
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.4))
-            .label_font((FONT, 13))
-            .draw()?;
-    }
-    if !plot.notes.is_empty() {
-        let (ax, ay) = area.get_base_pixel();
-        let (px, py) = chart.plotting_area().get_base_pixel();
-        let (x, y) = (px - ax + 8, py - ay + 6);
-        for (j, line) in plot.notes.iter().enumerate() {
-            area.draw(&Text::new(
-                line.clone(),
-                (x, y + (LINE_H as usize * j) as i32),
-                (FONT, 13).into_font().color(&BLACK),
-            ))?;
-        }
-    }
-    Ok(())
+    Ok(legend)
 }

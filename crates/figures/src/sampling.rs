@@ -163,7 +163,7 @@ pub fn sample<P: Problem<4>>(
         ..Trajectory::default()
     };
     let grid = sampling.grid();
-    let n_total = grid.len();
+    let n_total = grid.count();
     let bucket = (2 * n_total).div_ceil(sampling.max_points as u64);
     let mut dec = Decimator::new(bucket);
     let window_from = sampling

@@ -37,13 +37,8 @@ impl Grid {
     }
 
     /// The number of sample times.
-    pub fn len(&self) -> u64 {
+    pub fn count(&self) -> u64 {
         ((self.t_end - self.from) / self.dt).floor() as u64 + 1
-    }
-
-    /// Never: a grid holds at least its first time.
-    pub fn is_empty(&self) -> bool {
-        false
     }
 
     /// Sample time `i`, by multiplication, so that no rounding error accumulates.
@@ -93,7 +88,7 @@ pub fn sample_run<P: Problem<4>>(
     if let Err(e) = solver.set_stop_time(grid.t_end) {
         return RunEnd::failed(e);
     }
-    let n = grid.len();
+    let n = grid.count();
     let mut i: u64 = 0;
     let mut y = [0.0; 4];
     let error = loop {
@@ -230,7 +225,7 @@ mod tests {
     #[test]
     fn grid_counts_its_times() {
         let g = Grid::new(0.5, 1.0, 0.1).unwrap();
-        assert_eq!(g.len(), 6);
+        assert_eq!(g.count(), 6);
         assert_eq!(g.at(5), 0.5 + 5.0 * 0.1);
         assert!(Grid::new(1.0, 1.0, 0.1).is_err());
         assert!(Grid::new(0.0, 1.0, 0.0).is_err());
