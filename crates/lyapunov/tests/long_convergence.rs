@@ -56,7 +56,7 @@ fn assert_converged_to(sp: &Spectrum, j: usize, reference: f64, half_digit: f64,
 #[test]
 #[ignore = "long: about a minute; run by `just test-long`"]
 fn lorenz_spectrum_over_100000_s_matches_sprott() {
-    let p = Lorenz::default();
+    let p = Lorenz::CLASSICAL;
     let s = settings(3, 50.0, 100_000.0);
     let cfg = Config::default()
         .with_rtol(1e-9)

@@ -10,8 +10,6 @@
 //! - [`summary`]: [`SweepSummary`] (`summary.json`) and [`ClassCounts`].
 //! - [`shard`]: a deterministic, cost-balanced partition of a sweep into [`Shard`]s (one per
 //!   machine or Slurm array task), and [`merge()`] of their results ([`MergeReport`]).
-//! - [`diagram`]: the phase diagram (`phase-diagram.svg`, `.png`), one panel per V.
-//! - [`figures`]: trajectories sampled for plotting and the paper's figures (`peel plot`).
 //! - [`SweepError`]: what reading, running and writing a sweep can meet;
 //!   [`ClassifyError`]: why a point has no class, recorded as a [`PointError`] by its
 //!   [`ErrorKind`].
@@ -21,15 +19,16 @@
 //! use each other); `definition` uses its `axis` and `settings` readers (and their
 //! `fields` helpers); `store` the definition, results and summary; `shard` the store;
 //! `merge` the shards, the store and the `lock`; `runner` all of them.
+//!
+//! Nothing here draws: the phase diagram of a results directory is `peel-figures`' job,
+//! called by the front end after [`run()`] or [`merge()`].
 
 mod axis;
 mod class;
 mod classify;
 pub mod definition;
-pub mod diagram;
 mod error;
 mod fields;
-pub mod figures;
 mod lock;
 pub mod merge;
 mod result;

@@ -37,9 +37,6 @@ use crate::store::{self, PointsAppender};
 use crate::{classify, Class, ClassCounts, ClassifierSettings, ClassifyError, PointResult};
 use crate::{SweepDefinition, SweepError, SweepSummary};
 
-/// The results-directory readers under the path the diagram module imports them from.
-pub use crate::store::{read_points, read_sweep_file, POINTS_FILE};
-
 /// How to run a sweep.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -68,7 +65,7 @@ impl RunOptions {
     fn points_name(&self) -> String {
         match self.shard {
             Some(s) => s.points_file(),
-            None => POINTS_FILE.to_string(),
+            None => store::POINTS_FILE.to_string(),
         }
     }
 }
