@@ -356,7 +356,7 @@ fn dae_numbers(
     let fam: Vec<_> = runs
         .family
         .iter()
-        .map(|(q, tr)| tr.summary(q, &runs.sampling, cfg))
+        .map(|(q, tr)| tr.summary(q, runs.sampling.transient, runs.sampling.t_end, cfg))
         .collect();
     let last_steps: Vec<_> = run.steps.iter().rev().take(12).rev().collect();
     json!({
@@ -369,7 +369,7 @@ fn dae_numbers(
             "stats": run.samples.stats,
             "ode_from_dae_start": comparisons,
         },
-        "ode": runs.main.summary(p, &runs.sampling, cfg),
+        "ode": runs.main.summary(p, runs.sampling.transient, runs.sampling.t_end, cfg),
         "ode_family": fam,
     })
 }

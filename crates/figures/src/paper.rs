@@ -138,7 +138,7 @@ fn phase_figures(out: &Output, plan: &PaperPlan, cfg: &Config) -> Result<(), Fig
         }
         out.figure(&phase_figure(fig, velocity, &runs, t_end, windows)?, fig)?;
         for (p, tr) in &runs {
-            phase_json.push(json!({"figure": fig, "run": tr.summary(p, &sampling, cfg)}));
+            phase_json.push(json!({"figure": fig, "run": tr.summary(p, sampling.transient, sampling.t_end, cfg)}));
             sections.push(return_map_plot(
                 &format!("{fig}: m = {} kg, V = {} m/s", num(p.mass), num(p.velocity)),
                 tr,

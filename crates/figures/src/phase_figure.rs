@@ -75,7 +75,7 @@ pub fn write_phase(
     out.figure(&fig, stem)?;
     let runs_json: Vec<_> = runs
         .iter()
-        .map(|(p, tr)| tr.summary(p, sampling, cfg))
+        .map(|(p, tr)| tr.summary(p, sampling.transient, sampling.t_end, cfg))
         .collect();
     out.json(stem, &json!({ "runs": runs_json }))
 }

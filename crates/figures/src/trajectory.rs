@@ -7,8 +7,6 @@ use peel_solver::{Config, Stats};
 use serde::Serialize;
 use serde_json::json;
 
-use crate::Sampling;
-
 /// A trajectory sampled for plotting: `t` (s), `v` (m/s), `F = k u` (N), decimated by
 /// keeping, in each bucket of consecutive samples, the samples of least and greatest `v` in
 /// time order (so spikes survive). The summaries come from all samples.
@@ -26,7 +24,7 @@ pub struct Trajectory {
     pub slips: Vec<f64>,
     /// `F` at each slip (N), interpolated.
     pub slip_force: Vec<f64>,
-    /// `(t, v)` over the last [`Sampling::window`] seconds, decimated only to `max_points / 4`.
+    /// `(t, v)` over the last `Sampling::window` seconds, decimated only to `max_points / 4`.
     pub window: Vec<(f64, f64)>,
     /// `(min, max)` of `v` over all samples.
     pub v_range: (f64, f64),
@@ -131,7 +129,13 @@ impl Trajectory {
 
     /// The numbers of the trajectory for the JSON file beside a figure: the run's settings,
     /// ranges, slip statistics, the section's recurrence and the solver's statistics.
-    pub fn summary(&self, p: &Params, sampling: &Sampling, cfg: &Config) -> serde_json::Value {
+    pub fn summary(
+        &self,
+        p: &Params,
+        transient: f64,
+        t_end: f64,
+        cfg: &Config,
+    ) -> serde_json::Value {
         let interval = self.slip_interval();
         // Over the last 100 slips (or half of them), periods up to 200 slips (the
         // classifier's max_long_period) or as many as the rest allows.
@@ -140,7 +144,7 @@ impl Trajectory {
         let recurrence = self.recurrence(200.min(n - tail), tail);
         json!({
             "inertia": p.inertia, "mass": p.mass, "velocity": p.velocity,
-            "transient": sampling.transient, "t_end": sampling.t_end, "dt": self.dt,
+            "transient": transient, "t_end": t_end, "dt": self.dt,
             "rtol": cfg.rtol, "atol": cfg.atol,
             "samples": self.samples, "points_kept": self.len(),
             "v_range": [self.v_range.0, self.v_range.1], "force_range": [self.force_range.0, self.force_range.1],
