@@ -85,6 +85,15 @@ pub struct Config {
     /// full spectrum the Liouville mismatch is then 0.37 and 0.97 at the two benchmarked points
     /// and λ4 is wrong (BENCHMARKS.md).
     pub tangent_error_control: bool,
+    /// While tangents are integrated, keep `h · max(Re λ(J), 0) ≤ c` for this `c`: the steps
+    /// resolve the fastest expansion. Rodas4's stability function follows `e^z` to a relative
+    /// 2e-5 at `z = 0.5` and 6e-4 at `z = 1`, and its embedded error estimate over-estimates
+    /// the error there; from `z ≈ 2` on it does not (it has a pole at `z = 1/γ = 4`, and for
+    /// `z ≫ 1` it *damps* the direction that should grow by `e^z`), so an expanding tangent
+    /// component too small to dominate the error norm would be damped unseen. `None`: no cap.
+    /// `J`'s eigenvalues come from [`crate::growth`] (a balanced Gershgorin bound first, the QR
+    /// eigenvalues only where the bound does not already satisfy the cap).
+    pub tangent_growth_cap: Option<f64>,
     /// First step; `None` chooses it by Hairer's starting-step algorithm (Hairer, Nørsett &
     /// Wanner I, Sect. II.4).
     pub h0: Option<f64>,
@@ -113,6 +122,7 @@ impl Default for Config {
             tangent_rtol: 1e-6,
             tangent_atol: 1e-6,
             tangent_error_control: true,
+            tangent_growth_cap: Some(0.5),
             h0: None,
             h_min_rel: 1e-14,
             h_max: f64::INFINITY,
@@ -152,6 +162,10 @@ impl Config {
         self.tangent_error_control = on;
         self
     }
+    pub fn with_tangent_growth_cap(mut self, cap: Option<f64>) -> Self {
+        self.tangent_growth_cap = cap;
+        self
+    }
     pub fn with_h0(mut self, h0: f64) -> Self {
         self.h0 = Some(h0);
         self
@@ -189,6 +203,12 @@ impl Config {
                 "tangent_atol",
                 format!("must be finite and >= 0, got {}", self.tangent_atol),
             );
+        }
+        if let Some(c) = self.tangent_growth_cap {
+            // Below the pole of the stability function at z = 4.
+            if !(c > 0.0 && c < 4.0) {
+                return bad("tangent_growth_cap", format!("must be in (0, 4), got {c}"));
+            }
         }
         if let Some(h0) = self.h0 {
             if !pos(h0) {

@@ -41,6 +41,7 @@
 mod config;
 mod error;
 pub mod events;
+pub mod growth;
 pub mod linalg;
 mod problem;
 pub mod problems;

@@ -17,6 +17,9 @@ pub struct Stats {
     pub n_lu: u64,
     /// Triangular solves with one right-hand side.
     pub n_solve: u64,
+    /// Steps shortened by the tangent growth cap ([`crate::Config::tangent_growth_cap`]).
+    #[serde(default)]
+    pub n_growth_capped: u64,
 }
 
 impl std::ops::AddAssign for Stats {
@@ -30,5 +33,25 @@ impl std::ops::AddAssign for Stats {
         self.n_jac_derivative += o.n_jac_derivative;
         self.n_lu += o.n_lu;
         self.n_solve += o.n_solve;
+        self.n_growth_capped += o.n_growth_capped;
+    }
+}
+
+impl std::ops::Sub for Stats {
+    type Output = Stats;
+    /// The work between two snapshots of the same solver's counters (`later - earlier`).
+    fn sub(self, o: Stats) -> Stats {
+        Stats {
+            n_steps: self.n_steps - o.n_steps,
+            n_accepted: self.n_accepted - o.n_accepted,
+            n_rejected: self.n_rejected - o.n_rejected,
+            n_domain_rejections: self.n_domain_rejections - o.n_domain_rejections,
+            n_rhs: self.n_rhs - o.n_rhs,
+            n_jac: self.n_jac - o.n_jac,
+            n_jac_derivative: self.n_jac_derivative - o.n_jac_derivative,
+            n_lu: self.n_lu - o.n_lu,
+            n_solve: self.n_solve - o.n_solve,
+            n_growth_capped: self.n_growth_capped - o.n_growth_capped,
+        }
     }
 }

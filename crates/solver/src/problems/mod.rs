@@ -19,10 +19,12 @@
 //! - Linear: [`Linear`], `M y' = A y` for any matrix, and the cases built on it so that their
 //!   solutions are known in closed form, each handing out its problem with `problem()`:
 //!   [`LinearStiff`] (real eigenvalues over four decades), [`DampedRotation`] (complex pair,
-//!   non-normal), [`LinearDae`] (index-1 DAE with a singular mass matrix).
+//!   non-normal), [`LinearDae`] (index-1 DAE with a singular mass matrix), [`FastUnstable`]
+//!   (an expansion at 1e5 1/s the state never sees: the tangent growth cap's test).
 //! - Chaotic flows for the Lyapunov code: [`Lorenz`], [`Rossler`].
 
 mod damped_rotation;
+mod fast_unstable;
 mod hires;
 mod linear;
 mod linear_dae;
@@ -35,6 +37,7 @@ mod tests;
 mod van_der_pol;
 
 pub use damped_rotation::DampedRotation;
+pub use fast_unstable::FastUnstable;
 pub use hires::Hires;
 pub use linear::Linear;
 pub use linear_dae::LinearDae;

@@ -36,6 +36,8 @@ pub struct Rodas<'a, P: Problem<N>, const N: usize> {
     jac_current: bool,
     /// Proposed next step size.
     h: f64,
+    /// The tangent growth cap's limit on this step (`INFINITY` when it does not bind).
+    h_cap: f64,
     /// The previous accepted step's error (clamped below) and size, for the controllers.
     err_prev: f64,
     h_prev_acc: Option<f64>,
@@ -92,6 +94,7 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
             h: 0.0,
             err_prev: 1.0,
             h_prev_acc: None,
+            h_cap: f64::INFINITY,
             stop: None,
             stats: Stats {
                 n_rhs: 1,

@@ -2,6 +2,7 @@
 
 use super::attempt::Attempt;
 use super::Rodas;
+use crate::growth::{growth_bound, max_real_part};
 use crate::{Problem, SolverError};
 
 /// What a call to [`Rodas::step`] did.
@@ -89,13 +90,36 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         if self.refresh_tangent_coupling().is_err() {
             return Err(self.out_of_domain());
         }
+        self.h_cap = self.growth_cap();
         self.jac_current = true;
         Ok(())
     }
 
+    /// The largest step the tangent growth cap allows from here (`INFINITY` without tangents
+    /// or cap). The cheap bound settles most steps; the eigenvalues only the rest.
+    fn growth_cap(&mut self) -> f64 {
+        let (Some(c), true, None) = (
+            self.cfg.tangent_growth_cap,
+            self.tan.is_some(),
+            self.cfg.fixed_step,
+        ) else {
+            return f64::INFINITY;
+        };
+        let h = self.h.min(self.cfg.h_max);
+        if growth_bound(&self.jac) * h <= c {
+            return f64::INFINITY;
+        }
+        let rho = max_real_part(&self.jac);
+        if rho * h <= c {
+            return f64::INFINITY;
+        }
+        self.stats.n_growth_capped += 1;
+        c / rho
+    }
+
     /// The size of the next attempt, and whether it lands on the stop time.
     fn next_step_size(&self) -> (f64, bool) {
-        let h = self.h.min(self.cfg.h_max);
+        let h = self.h.min(self.cfg.h_max).min(self.h_cap);
         if let Some(ts) = self.stop {
             // Land on the stop time; stretch a little rather than leave a sliver.
             if self.t + 1.01 * h >= ts {
