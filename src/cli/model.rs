@@ -79,6 +79,17 @@ pub struct LyapunovArgs {
     /// Leave the tangent columns out of the error control (wrong where stiff; for comparison).
     #[arg(long)]
     pub no_tangent_control: bool,
+    /// Keep h · max(Re λ(J), 0) below this while tangents are integrated (0 < C < 4).
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    pub growth_cap: f64,
+    /// No growth cap (for comparison).
+    #[arg(long)]
+    pub no_growth_cap: bool,
+    /// Measure the flow's zero like every other exponent (all columns generic), instead of
+    /// putting the flow direction in the first column; needed where the orbit falls into an
+    /// equilibrium.
+    #[arg(long)]
+    pub measured_zero: bool,
     /// Relative perturbation of v at the fixed point, the initial state.
     #[arg(long, default_value_t = 0.01)]
     pub perturb: f64,

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 use peel_figures::{DaePlan, Sampling};
-use peel_lyapunov::Settings;
+use peel_lyapunov::{Settings, ZeroMode};
 use peel_model::Params;
 
 use super::point::{perturb, positive, ConstArgs, PointArgs, TolArgs};
@@ -252,6 +252,7 @@ impl HistoryArgs {
     pub fn settings(&self) -> Settings {
         Settings {
             k: self.k,
+            zero: ZeroMode::Exact,
             transient: self.transient,
             tangent_transient: self.tangent_transient,
             t_measure: self.t_end,

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use peel_lyapunov::{floquet, spectrum, Settings};
+use peel_lyapunov::{floquet, spectrum, Settings, ZeroMode};
 use peel_model::TapeModel;
 use peel_solver::events::Direction;
 use peel_solver::{Rodas, StepOutcome};
@@ -152,13 +152,21 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
     positive("t-end", a.t_end)?;
     positive("tangent-tol", a.tangent_tol)?;
     non_negative("history-dt", a.history_dt)?;
+    let cap = (!a.no_growth_cap).then_some(a.growth_cap);
     let cfg = a
         .tol
         .config()?
         .with_tangent_tol(a.tangent_tol, a.tangent_tol)
-        .with_tangent_error_control(!a.no_tangent_control);
+        .with_tangent_error_control(!a.no_tangent_control)
+        .with_tangent_growth_cap(cap);
+    let zero = if a.measured_zero {
+        ZeroMode::Measured
+    } else {
+        ZeroMode::Exact
+    };
     let settings = Settings {
         k: a.k,
+        zero,
         transient: a.transient,
         tangent_transient: a.tangent_transient,
         t_measure: a.t_end,
@@ -188,7 +196,11 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
         Some(&mut obs),
     )
     .map_err(|e| match e {
-        peel_lyapunov::LyapunovError::InvalidSettings { .. } => usage(e.to_string()),
+        peel_lyapunov::LyapunovError::InvalidSettings { .. }
+        | peel_lyapunov::LyapunovError::NoFlow { .. }
+        | peel_lyapunov::LyapunovError::Solver(peel_solver::SolverError::InvalidConfig {
+            ..
+        }) => usage(e.to_string()),
         e => anyhow::Error::from(e),
     })?;
     pb.finish_and_clear();
@@ -200,8 +212,9 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
         println!(
             "{}",
             json!({
-                "exponents": sp.exponents, "stderr": sp.stderr, "trace_mean": sp.trace_mean,
-                "liouville_mismatch": sp.liouville_mismatch, "kaplan_yorke": sp.kaplan_yorke,
+                "exponents": sp.exponents, "stderr": sp.stderr, "zero_index": sp.zero_index,
+                "trace_mean": sp.trace_mean, "liouville_mismatch": sp.liouville_mismatch,
+                "kaplan_yorke": sp.kaplan_yorke, "flow_tangent_defect": sp.flow_defect,
                 "t_measured": sp.t_measured, "stats": sp.stats, "wall_s": wall,
             })
         );
@@ -211,7 +224,33 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
             sp.t_measured
         );
         for (j, (l, e)) in sp.exponents.iter().zip(&sp.stderr).enumerate() {
-            println!("  lambda{} = {:+.5e} ± {:.1e}", j + 1, l, e);
+            if sp.zero_index == Some(j) {
+                println!(
+                    "  lambda{} = 0 (exact: the flow direction, first tangent column)",
+                    j + 1
+                );
+            } else {
+                println!("  lambda{} = {:+.5e} ± {:.1e}", j + 1, l, e);
+            }
+        }
+        if let Some(d) = sp.flow_defect {
+            println!(
+                "flow-direction defect: {:+.2e} 1/s (largest relative error per step {:.1e}){}",
+                d.rate,
+                d.max_relative,
+                if d.rate.abs() > 1e-3 {
+                    "; above 1e-3 1/s: tighten --tangent-tol before trusting small exponents"
+                } else {
+                    ""
+                }
+            );
+            if d.flow_norm_rate < -0.01 {
+                println!(
+                    "|f| falls at {:.3} 1/s: the orbit may be falling into an equilibrium, where \
+                     the exact zero is wrong (use --measured-zero)",
+                    d.flow_norm_rate
+                );
+            }
         }
         let sum: f64 = sp.exponents.iter().sum();
         match sp.liouville_mismatch {
@@ -226,9 +265,10 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
         }
         println!("Kaplan-Yorke dimension: {:.4}", sp.kaplan_yorke);
         println!(
-            "cost: {} steps ({} rejected), {:.2} s wall, {:.0} ns/step",
+            "cost: {} steps ({} rejected, {} shortened by the growth cap), {:.2} s wall, {:.0} ns/step",
             sp.stats.n_steps,
             sp.stats.n_rejected,
+            sp.stats.n_growth_capped,
             wall,
             wall * 1e9 / sp.stats.n_steps.max(1) as f64
         );
@@ -266,7 +306,11 @@ pub fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
             json!({
                 "period": fl.period,
                 "multipliers": fl.multipliers.iter().map(|(re, im)| json!({"re": re, "im": im})).collect::<Vec<_>>(),
-                "exponents": fl.exponents, "closure": fl.closure, "stats": fl.stats, "wall_s": wall,
+                "exponents": fl.exponents, "resolved": fl.resolved, "trivial": fl.trivial,
+                "floquet_error": fl.floquet_error, "trivial_alignment": fl.trivial_alignment,
+                "flow_mismatch": fl.flow_mismatch, "resolution": fl.resolution,
+                "liouville": fl.liouville, "stable_cycle": fl.is_stable_cycle(),
+                "closure": fl.closure, "stats": fl.stats, "wall_s": wall,
             })
         );
     } else {
@@ -274,8 +318,41 @@ pub fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
             "period T = {:.9} s (orbit closes to {:.1e})",
             fl.period, fl.closure
         );
-        for ((re, im), l) in fl.multipliers.iter().zip(&fl.exponents) {
-            println!("  mu = {re:+.6e} {im:+.6e} i   log|mu|/T = {l:+.6e} 1/s");
+        for (i, ((re, im), l)) in fl.multipliers.iter().zip(&fl.exponents).enumerate() {
+            let what = if i == fl.trivial {
+                "0 (trivial: the flow direction)".to_string()
+            } else if fl.resolved[i] {
+                format!("{l:+.6e} 1/s")
+            } else {
+                format!("< {l:.1} 1/s (below the resolution {:.1e})", fl.resolution)
+            };
+            println!("  mu = {re:+.6e} {im:+.6e} i   log|mu|/T = {what}");
+        }
+        println!(
+            "Floquet error |mu_trivial - 1| = {:.2e}, flow mismatch {:.2e}; {}",
+            fl.floquet_error,
+            fl.flow_mismatch,
+            if fl.is_stable_cycle() {
+                "every other multiplier below 1 - error: a stable cycle"
+            } else {
+                "NOT a stable cycle as computed"
+            }
+        );
+        let l = &fl.liouville;
+        match (l.mismatch, l.unresolved_sum) {
+            (Some(m), _) => println!(
+                "Liouville: mismatch {m:.1e} (<trace J> = {:.6e})",
+                l.trace_mean
+            ),
+            (None, Some(rest)) => println!(
+                "Liouville: the unresolved exponents sum to {rest:.4e} 1/s ({})",
+                if l.consistent {
+                    "below their bounds, consistent"
+                } else {
+                    "ABOVE their bounds"
+                }
+            ),
+            _ => {}
         }
         println!("{:.2} s wall", wall);
     }

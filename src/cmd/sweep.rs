@@ -15,7 +15,8 @@ use peel_model::Params;
 use peel_sweep::runner::{self, RunOptions};
 use peel_sweep::store;
 use peel_sweep::{
-    Class, ClassifierSettings, ClassifyError, PointResult, Progress, SweepDefinition, SweepSummary,
+    Class, ClassifierSettings, ClassifyError, ExponentKind, PointResult, Progress, SweepDefinition,
+    SweepSummary,
 };
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -47,9 +48,6 @@ pub fn fake_classify(p: &Params, settings: &ClassifierSettings, ms: u64) -> Poin
         ][k.rem_euclid(4) as usize]
     };
     PointResult {
-        inertia: p.inertia,
-        mass: p.mass,
-        velocity: p.velocity,
         class,
         exponents: vec![0.0, -p.velocity, -1.0 / p.mass],
         stderr: vec![0.0; 3],
@@ -57,17 +55,13 @@ pub fn fake_classify(p: &Params, settings: &ClassifierSettings, ms: u64) -> Poin
         section_points: Some(1),
         t_transient: 1.0,
         t_measured: 2.0,
-        liouville_mismatch: None,
-        stats: Default::default(),
-        wall_s: 0.0,
-        settings: settings.clone(),
-        version: env!("CARGO_PKG_VERSION").to_string(),
         error: Some(
             ClassifyError::Synthetic {
                 note: format!("fake classifier (--fake-classify-ms {ms})"),
             }
             .into(),
         ),
+        ..PointResult::empty(p, settings)
     }
 }
 
@@ -89,8 +83,10 @@ fn evidence(r: &PointResult) -> Vec<String> {
             .exponents
             .iter()
             .enumerate()
-            .map(|(j, l)| match r.stderr.get(j) {
-                Some(s) if *s > 0.0 => format!("{l:+.4e} ± {s:.1e}"),
+            .map(|(j, l)| match (r.exponent_kinds.get(j), r.stderr.get(j)) {
+                (Some(ExponentKind::ExactZero), _) => "0 (exact)".to_string(),
+                (Some(ExponentKind::UpperBound), _) => format!("< {l:.1}"),
+                (_, Some(s)) if *s > 0.0 => format!("{l:+.4e} ± {s:.1e}"),
                 _ => format!("{l:+.4e}"),
             })
             .collect();
@@ -113,6 +109,12 @@ fn evidence(r: &PointResult) -> Vec<String> {
         "cost: {} steps ({} rejected), {:.2} s wall",
         r.stats.n_steps, r.stats.n_rejected, r.wall_s
     ));
+    if let Some(d) = r.flow_tangent_defect {
+        out.push(format!(
+            "flow-direction defect {:+.2e} 1/s (largest relative error per step {:.1e})",
+            d.rate, d.max_relative
+        ));
+    }
     if let Some(e) = &r.error {
         out.push(format!("error: {e}"));
     }
@@ -137,6 +139,12 @@ pub fn classify_cmd(a: ClassifyArgs) -> Result<ExitCode> {
         );
         for l in evidence(&r) {
             println!("  {l}");
+        }
+        if !r.evidence.chain.is_empty() {
+            println!("  evidence:");
+            for (i, l) in r.evidence.chain.iter().enumerate() {
+                println!("  {}. {l}", i + 1);
+            }
         }
     }
     Ok(ExitCode::SUCCESS)

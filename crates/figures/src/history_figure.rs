@@ -93,6 +93,9 @@ pub fn history_from_csv(
         kaplan_yorke: kaplan_yorke(&last.exponents),
         exponents: last.exponents.clone(),
         stderr,
+        // A history file does not say which exponent, if any, was the exact zero.
+        zero_index: None,
+        flow_defect: None,
         trace_mean: f64::NAN,
         liouville_mismatch: None,
         t_measured: last.t,

@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use peel_lyapunov::Settings;
+use peel_lyapunov::{Settings, ZeroMode};
 use peel_model::Params;
 use peel_solver::Config;
 use serde_json::json;
@@ -210,6 +210,7 @@ fn fig3e(out: &Output, plan: &PaperPlan, cfg: &Config) -> Result<(), FigureError
         0.01,
         Settings {
             k: 1,
+            zero: ZeroMode::Exact,
             transient,
             tangent_transient: 10.0f64.min(transient),
             t_measure,

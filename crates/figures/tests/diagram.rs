@@ -26,9 +26,6 @@ fn fake(p: &Params) -> PointResult {
         .round() as usize)
         % 6;
     PointResult {
-        inertia: p.inertia,
-        mass: p.mass,
-        velocity: p.velocity,
         class: [
             Class::FixedPoint,
             Class::Periodic,
@@ -44,11 +41,8 @@ fn fake(p: &Params) -> PointResult {
         t_transient: 1.0,
         t_measured: 1.0,
         liouville_mismatch: None,
-        stats: Default::default(),
-        wall_s: 0.0,
-        settings: ClassifierSettings::default(),
-        version: "test".into(),
         error: None,
+        ..PointResult::empty(p, &ClassifierSettings::default())
     }
 }
 

@@ -23,7 +23,7 @@
 //! (`cargo test --benches`) it runs a short smoke version.
 
 use cpu_time::ThreadTime;
-use peel_lyapunov::{Settings, Spectrum, Tracker};
+use peel_lyapunov::{Settings, Spectrum, Tracker, ZeroMode};
 use peel_model::{Params, TapeModel};
 use peel_solver::{Config, Rodas, Stats, StepOutcome};
 use std::hint::black_box;
@@ -73,17 +73,7 @@ struct Run {
 }
 
 fn diff(a: &Stats, b: &Stats) -> Stats {
-    Stats {
-        n_steps: a.n_steps - b.n_steps,
-        n_accepted: a.n_accepted - b.n_accepted,
-        n_rejected: a.n_rejected - b.n_rejected,
-        n_domain_rejections: a.n_domain_rejections - b.n_domain_rejections,
-        n_rhs: a.n_rhs - b.n_rhs,
-        n_jac: a.n_jac - b.n_jac,
-        n_jac_derivative: a.n_jac_derivative - b.n_jac_derivative,
-        n_lu: a.n_lu - b.n_lu,
-        n_solve: a.n_solve - b.n_solve,
-    }
+    *a - *b
 }
 
 fn run(
@@ -113,10 +103,11 @@ fn run(
     let settings = Settings::default();
     let solver = Rodas::new(model, cfg, t0, y_att).unwrap();
     let block_len = t_measure / settings.n_blocks as f64 * (1.0 - 1e-9);
-    let mut tr = Tracker::new(solver, case.k, settings.tau, block_len).unwrap();
+    // Measured zero: the bench times k generic columns, the cost that grows with k.
+    let mut tr = Tracker::new(solver, case.k, settings.tau, ZeroMode::Measured, block_len).unwrap();
     tr.set_stop_time(t0 + t_tan).unwrap();
     while tr.step().unwrap() == StepOutcome::Stepped {}
-    tr.start_measuring();
+    tr.start_measuring().unwrap();
     tr.set_stop_time(t0 + t_tan + t_measure).unwrap();
     let st0 = *tr.solver().stats();
     let cpu = ThreadTime::now();
@@ -129,7 +120,7 @@ fn run(
         wall,
         cpu,
         stats,
-        spectrum: Some(tr.estimate()),
+        spectrum: Some(tr.estimate(settings.n_blocks)),
     }
 }
 

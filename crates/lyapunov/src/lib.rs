@@ -32,16 +32,26 @@
 //! Everything that integrates tangents needs the Jacobian's derivative
 //! ([`peel_solver::JacobianDerivative`]).
 
+mod estimate;
 mod floquet;
+mod flow_defect;
 mod kaplan_yorke;
+pub mod marks;
+mod monodromy;
+pub mod psd;
 pub mod qr;
 mod spectrum;
+mod trace;
 mod tracker;
+pub mod zero_one;
 
-pub use floquet::{floquet, Floquet};
+pub use estimate::{Spectrum, ZeroMode};
+pub use floquet::{floquet, Floquet, FloquetLiouville};
+pub use flow_defect::FlowDefect;
 pub use kaplan_yorke::kaplan_yorke;
-pub use spectrum::{spectrum, HistoryPoint, Progress, Settings, Spectrum};
-pub use tracker::{initial_tangents, Tracker};
+pub use marks::Mark;
+pub use spectrum::{spectrum, HistoryPoint, Progress, Settings};
+pub use tracker::{initial_tangents, Blocks, Tracker};
 
 use peel_solver::SolverError;
 use serde::Serialize;
@@ -55,4 +65,9 @@ pub enum LyapunovError {
     InvalidSettings { field: &'static str, reason: String },
     #[error("no crossing of the Poincaré section within {t_max} s (after t = {t})")]
     NoCrossing { t: f64, t_max: f64 },
+    #[error(
+        "the flow vanishes at t = {t} (an equilibrium): the exact zero exponent needs a moving \
+         orbit; measure every exponent instead"
+    )]
+    NoFlow { t: f64 },
 }

@@ -1,7 +1,7 @@
-//! A whole spectrum run ([`spectrum`]: transient, tangent transient, measurement), its
-//! [`Settings`] and its result, [`Spectrum`].
+//! A whole spectrum run ([`spectrum`]: transient, tangent transient, measurement) and its
+//! [`Settings`]; the result is a [`Spectrum`].
 
-use crate::{LyapunovError, Tracker};
+use crate::{LyapunovError, Spectrum, Tracker, ZeroMode};
 use peel_solver::{Config, JacobianDerivative, Problem, Rodas, Stats, StepOutcome};
 use serde::{Deserialize, Serialize};
 
@@ -9,8 +9,11 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Settings {
-    /// Number of exponents (1 ≤ k ≤ N).
+    /// Number of exponents (1 ≤ k ≤ N), the largest; with the exact zero one of them may be
+    /// the zero, and `k + 1` columns are integrated (at most `N`).
     pub k: usize,
+    /// How the flow's zero exponent is obtained.
+    pub zero: ZeroMode,
     /// State-only transient (s), discarded.
     pub transient: f64,
     /// Tangent transient (s): tangents are integrated and re-orthonormalised but not counted,
@@ -30,6 +33,7 @@ impl Default for Settings {
     fn default() -> Self {
         Settings {
             k: 1,
+            zero: ZeroMode::Exact,
             transient: 100.0,
             tangent_transient: 10.0,
             t_measure: 1000.0,
@@ -62,6 +66,9 @@ impl Settings {
                 format!("must be finite and > 0, got {}", self.t_measure),
             );
         }
+        if self.zero == ZeroMode::Exact && n < 2 {
+            return bad("zero", "an exact zero needs at least 2 dimensions".into());
+        }
         if self.n_blocks < 2 {
             return bad("n_blocks", format!("must be >= 2, got {}", self.n_blocks));
         }
@@ -86,27 +93,6 @@ pub struct Progress<'a> {
     pub running: &'a [f64],
 }
 
-/// The result of a spectrum run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Spectrum {
-    /// Descending.
-    pub exponents: Vec<f64>,
-    /// Standard error of each exponent from block means.
-    pub stderr: Vec<f64>,
-    /// Time average of trace(J) over the measured window.
-    pub trace_mean: f64,
-    /// `|Σλ − ⟨tr J⟩| / |⟨tr J⟩|` when the full spectrum was computed.
-    pub liouville_mismatch: Option<f64>,
-    pub kaplan_yorke: f64,
-    pub t_measured: f64,
-    pub stats: Stats,
-    #[serde(skip_serializing_if = "Vec::is_empty", default)]
-    pub history: Vec<HistoryPoint>,
-    /// State at the end of the run.
-    pub final_state: Vec<f64>,
-    pub final_t: f64,
-}
-
 /// A whole spectrum run from `(t0, y0)`: transient, tangent transient, measurement.
 pub fn spectrum<P: JacobianDerivative<N>, const N: usize>(
     problem: &P,
@@ -126,19 +112,48 @@ pub fn spectrum<P: JacobianDerivative<N>, const N: usize>(
         solver = Rodas::new(problem, cfg.clone(), solver.t(), *solver.y())?;
     }
     let block_len = settings.t_measure / settings.n_blocks as f64;
-    let mut tr = Tracker::new(solver, settings.k, settings.tau, block_len * (1.0 - 1e-9))?;
+    let cols = settings.columns(N);
+    let mut tr = Tracker::new(
+        solver,
+        cols,
+        settings.tau,
+        settings.zero,
+        block_len * (1.0 - 1e-9),
+    )?;
     let t_meas0 = t0 + settings.transient + settings.tangent_transient;
     if settings.tangent_transient > 0.0 {
         tr.set_stop_time(t_meas0)?;
         while tr.step()? == StepOutcome::Stepped {}
     }
-    tr.start_measuring();
+    tr.start_measuring()?;
     tr.set_stop_time(t_meas0 + settings.t_measure)?;
     let history = measure(&mut tr, settings, t0, observer)?;
-    let mut s = tr.estimate();
+    let mut s = truncated(tr.estimate(settings.n_blocks), settings.k);
     s.stats += transient_stats;
     s.history = history;
     Ok(s)
+}
+
+impl Settings {
+    /// Tangent columns integrated for `k` exponents of an `n`-dimensional problem.
+    pub fn columns(&self, n: usize) -> usize {
+        match self.zero {
+            ZeroMode::Exact => (self.k + 1).min(n),
+            ZeroMode::Measured => self.k,
+        }
+    }
+}
+
+/// The `k` largest exponents of `s` (an exact-zero run computes one more than asked for, unless
+/// it computes all of them).
+fn truncated(mut s: Spectrum, k: usize) -> Spectrum {
+    if s.exponents.len() > k {
+        s.exponents.truncate(k);
+        s.stderr.truncate(k);
+        s.zero_index = s.zero_index.filter(|&i| i < k);
+        s.kaplan_yorke = crate::kaplan_yorke(&s.exponents);
+    }
+    s
 }
 
 /// The measured window, up to the tracker's stop time: the running estimates every
@@ -154,21 +169,22 @@ fn measure<P: Problem<N>, const N: usize>(
     let mut next_hist = tr.solver().t() + settings.history_dt;
     let report_dt = t_total / 200.0;
     let mut next_report = tr.solver().t();
-    let mut running = vec![0.0; settings.k];
     loop {
         let out = tr.step()?;
         let t = tr.solver().t();
         if settings.history_dt > 0.0 && t >= next_hist {
-            tr.running(&mut running);
+            let mut exponents = tr.running();
+            exponents.truncate(settings.k);
             history.push(HistoryPoint {
                 t: tr.t_measured(),
-                exponents: running.clone(),
+                exponents,
             });
             next_hist += settings.history_dt;
         }
         if let Some(obs) = observer.as_deref_mut() {
             if t >= next_report || out == StepOutcome::ReachedStop {
-                tr.running(&mut running);
+                let mut running = tr.running();
+                running.truncate(settings.k);
                 obs(Progress {
                     t: t - t0,
                     t_total,

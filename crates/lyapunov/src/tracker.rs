@@ -1,42 +1,51 @@
-//! [`Tracker`]: the state and `k` tangent columns integrated together, re-orthonormalised by
-//! QR every `τ`, with the running sums of `log|R_jj|` and of `∫ trace J`, and block means for
-//! the standard errors.
+//! [`Tracker`]: the state and its tangent columns integrated together, re-orthonormalised by
+//! QR every `τ`, with the running totals of `log|R_jj|`, `∫ trace J` and the flow-direction
+//! defect, recorded at block boundaries as [`Mark`]s (fixed-time blocks, and blocks ended by
+//! the caller, e.g. at Poincaré-section crossings).
 
-use crate::kaplan_yorke::kaplan_yorke;
-use crate::{qr, LyapunovError, Spectrum};
-use peel_solver::{JacobianDerivative, Problem, Rodas, SolverError, StepOutcome};
+use crate::estimate::{derived, ordered};
+use crate::flow_defect::{norm, DefectSums};
+use crate::marks::{exponent_stderr, Mark};
+use crate::{qr, LyapunovError, Spectrum, ZeroMode};
+use peel_solver::{JacobianDerivative, Problem, Rodas, StepOutcome};
 
-/// Two-point Gauss–Legendre nodes on [0, 1] (order 4, above the dense output's order 3).
-const GAUSS: [f64; 2] = [0.5 - 0.288_675_134_594_812_9, 0.5 + 0.288_675_134_594_812_9];
+/// Which series of block boundaries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Blocks {
+    /// Every `time_block` seconds of measured time (at the first QR after).
+    Time,
+    /// Where the caller ended them ([`Tracker::close_block`]).
+    Closed,
+}
 
-/// State + tangent integration with QR re-orthonormalisation and running sums.
+/// State + tangent integration with QR re-orthonormalisation and running totals.
 pub struct Tracker<'a, P: Problem<N>, const N: usize> {
     solver: Rodas<'a, P, N>,
-    k: usize,
+    cols: usize,
+    zero: ZeroMode,
     tau: f64,
     t_last_qr: f64,
     measuring: bool,
     t_measure_start: f64,
-    /// Σ log|R_jj| since measuring started.
-    log_sum: [f64; N],
-    /// ∫ trace J dt since measuring started, up to the last QR (so it covers the same window).
-    trace_at_qr: f64,
+    /// The totals at the last QR (`t` is the measured time then).
+    total: Mark<N>,
+    /// `∫ trace J` up to the current step, ahead of `total.trace` between QRs.
     trace_running: f64,
-    block_len: f64,
-    block_start: f64,
-    block_log: [f64; N],
-    blocks: Vec<[f64; N]>,
-    /// Σ log|R_jj|, measured time and ∫ trace J at the last block boundary.
-    log_at_block: [f64; N],
-    t_at_block: f64,
-    trace_at_block: f64,
+    /// `|f|` at the last QR, and `ln(|f| / |f at the start|)` (exact-zero mode).
+    f_norm_prev: f64,
+    defect: DefectSums,
+    time_block: f64,
+    next_time_mark: f64,
+    time_marks: Vec<Mark<N>>,
+    closed_marks: Vec<Mark<N>>,
 }
 
 impl<P: Problem<N>, const N: usize> std::fmt::Debug for Tracker<'_, P, N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Tracker")
             .field("solver", &self.solver)
-            .field("k", &self.k)
+            .field("cols", &self.cols)
+            .field("zero", &self.zero)
             .field("measuring", &self.measuring)
             .finish()
     }
@@ -57,48 +66,68 @@ pub fn initial_tangents<const N: usize>(k: usize) -> Vec<[f64; N]> {
     cols
 }
 
+fn invalid(field: &'static str, reason: String) -> LyapunovError {
+    LyapunovError::InvalidSettings { field, reason }
+}
+
 impl<'a, P: JacobianDerivative<N>, const N: usize> Tracker<'a, P, N> {
-    /// Start from the solver's current state with `k` tangent columns; `block_len` is the
-    /// duration of one block for the standard errors.
+    /// Start from the solver's current state with `cols` tangent columns (with
+    /// [`ZeroMode::Exact`] the first is the flow direction, so `cols ≥ 2`) and time blocks of
+    /// `time_block` seconds (`INFINITY`: only the caller's).
     pub fn new(
         mut solver: Rodas<'a, P, N>,
-        k: usize,
+        cols: usize,
         tau: f64,
-        block_len: f64,
+        zero: ZeroMode,
+        time_block: f64,
     ) -> Result<Self, LyapunovError> {
-        if k == 0 || k > N {
-            return Err(LyapunovError::InvalidSettings {
-                field: "k",
-                reason: format!("must be in 1..={N}, got {k}"),
-            });
+        let min = if zero == ZeroMode::Exact { 2 } else { 1 };
+        if cols < min || cols > N {
+            return Err(invalid(
+                "columns",
+                format!("must be in {min}..={N}, got {cols}"),
+            ));
         }
-        // INFINITY: blocks only end on `close_block` (e.g. at Poincaré-section crossings).
-        if block_len.is_nan() || block_len <= 0.0 {
-            return Err(LyapunovError::InvalidSettings {
-                field: "block_len",
-                reason: format!("must be > 0 (or infinite), got {block_len}"),
-            });
+        if time_block.is_nan() || time_block <= 0.0 {
+            return Err(invalid(
+                "time_block",
+                format!("must be > 0 (or infinite), got {time_block}"),
+            ));
         }
-        solver.set_tangents(&initial_tangents::<N>(k))?;
+        if !(tau.is_finite() && tau >= 0.0) {
+            return Err(invalid(
+                "tau",
+                format!("must be finite and >= 0, got {tau}"),
+            ));
+        }
+        let mut start = initial_tangents::<N>(cols);
+        if zero == ZeroMode::Exact {
+            start[0] = *solver.dy();
+            let mut r = vec![0.0; cols];
+            qr::qr_in_place(&mut start, &mut r);
+        }
+        solver.set_tangents(&start)?;
         let t = solver.t();
-        Ok(Tracker {
+        let f_norm_prev = norm(solver.dy());
+        let tr = Tracker {
             solver,
-            k,
+            cols,
+            zero,
             tau,
             t_last_qr: t,
             measuring: false,
             t_measure_start: t,
-            log_sum: [0.0; N],
-            trace_at_qr: 0.0,
+            total: Mark::zero(),
             trace_running: 0.0,
-            block_len,
-            block_start: t,
-            block_log: [0.0; N],
-            blocks: Vec::new(),
-            log_at_block: [0.0; N],
-            t_at_block: 0.0,
-            trace_at_block: 0.0,
-        })
+            f_norm_prev,
+            defect: DefectSums::default(),
+            time_block,
+            next_time_mark: time_block,
+            time_marks: vec![Mark::zero()],
+            closed_marks: vec![Mark::zero()],
+        };
+        tr.check_flow(t)?;
+        Ok(tr)
     }
 }
 
@@ -107,24 +136,26 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
         &self.solver
     }
 
+    pub fn zero_mode(&self) -> ZeroMode {
+        self.zero
+    }
+
     pub fn set_stop_time(&mut self, t: f64) -> Result<(), LyapunovError> {
         Ok(self.solver.set_stop_time(t)?)
     }
 
     /// Re-orthonormalise now and start counting from here.
-    pub fn start_measuring(&mut self) {
-        self.qr_now();
+    pub fn start_measuring(&mut self) -> Result<(), LyapunovError> {
+        self.qr_now()?;
         self.measuring = true;
         self.t_measure_start = self.solver.t();
-        self.log_sum = [0.0; N];
-        self.trace_at_qr = 0.0;
+        self.total = Mark::zero();
         self.trace_running = 0.0;
-        self.block_start = self.solver.t();
-        self.block_log = [0.0; N];
-        self.blocks.clear();
-        self.log_at_block = [0.0; N];
-        self.t_at_block = 0.0;
-        self.trace_at_block = 0.0;
+        self.defect = DefectSums::default();
+        self.next_time_mark = self.time_block;
+        self.time_marks = vec![Mark::zero()];
+        self.closed_marks = vec![Mark::zero()];
+        Ok(())
     }
 
     pub fn is_measuring(&self) -> bool {
@@ -134,7 +165,7 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
     /// Measured time up to the last QR.
     pub fn t_measured(&self) -> f64 {
         if self.measuring {
-            self.t_last_qr - self.t_measure_start
+            self.total.t
         } else {
             0.0
         }
@@ -144,203 +175,167 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
     pub fn step(&mut self) -> Result<StepOutcome, LyapunovError> {
         let out = self.solver.step()?;
         if self.measuring {
-            self.trace_running += self.trace_integral()?;
+            self.trace_running += crate::trace::over_last_step(&self.solver)?;
         }
         if self.solver.t() - self.t_last_qr >= self.tau || out == StepOutcome::ReachedStop {
-            self.qr_now();
+            self.qr_now()?;
         }
         Ok(out)
     }
 
-    /// `∫ trace J dt` over the last step by two-point Gauss quadrature on the dense output.
-    fn trace_integral(&self) -> Result<f64, SolverError> {
-        let (a, b) = (self.solver.t_prev(), self.solver.t());
-        let h = b - a;
-        let mut y = [0.0; N];
-        let mut s = 0.0;
-        for g in GAUSS {
-            self.solver.dense_output_into(a + g * h, &mut y);
-            // The dense output can leave the domain where the step itself did not; the
-            // step's ends are in it, so fall back on them.
-            let tr = match self.solver.problem().jacobian_trace(&y) {
-                Ok(tr) => tr,
-                Err(_) => {
-                    let y_end = if g < 0.5 {
-                        *self.solver.y_prev()
-                    } else {
-                        *self.solver.y()
-                    };
-                    self.solver.problem().jacobian_trace(&y_end).map_err(|_| {
-                        SolverError::OutOfDomain {
-                            t: b,
-                            y: y_end.to_vec(),
-                        }
-                    })?
-                }
-            };
-            s += 0.5 * h * tr;
+    /// The flow direction must exist where the exact zero is used.
+    fn check_flow(&self, t: f64) -> Result<(), LyapunovError> {
+        let nf = norm(self.solver.dy());
+        if self.zero == ZeroMode::Exact && !(nf > 0.0 && nf.is_finite()) {
+            return Err(LyapunovError::NoFlow { t });
         }
-        Ok(s)
+        Ok(())
     }
 
-    fn qr_now(&mut self) {
-        let mut r = [0.0; N];
-        let k = self.k;
-        qr::qr_in_place(self.solver.tangents_mut(), &mut r[..k]);
+    /// With the exact zero, compare the carried first column with `f` (the defect), then put
+    /// `f` itself there, so the QR makes the other columns orthogonal to the flow.
+    fn replace_flow_column(&mut self) -> Result<f64, LyapunovError> {
         let t = self.solver.t();
-        self.t_last_qr = t;
+        self.check_flow(t)?;
+        let f = *self.solver.dy();
+        let nf = norm(&f);
         if self.measuring {
-            for j in 0..k {
-                let l = r[j].ln();
-                self.log_sum[j] += l;
-                self.block_log[j] += l;
-            }
-            self.trace_at_qr = self.trace_running;
-            if t - self.block_start >= self.block_len {
-                self.push_block();
-            }
+            let carried = self.solver.tangents()[0];
+            self.defect.add(&carried, &f, self.f_norm_prev);
         }
+        let growth = (nf / self.f_norm_prev).ln();
+        self.f_norm_prev = nf;
+        self.solver.tangents_mut()[0] = f;
+        Ok(growth)
     }
 
-    fn push_block(&mut self) {
-        let t = self.solver.t();
-        let d = t - self.block_start;
-        if d <= 0.0 {
-            return;
+    fn qr_now(&mut self) -> Result<(), LyapunovError> {
+        let flow_growth = match self.zero {
+            ZeroMode::Exact => Some(self.replace_flow_column()?),
+            ZeroMode::Measured => None,
+        };
+        let mut r = [0.0; N];
+        let k = self.cols;
+        qr::qr_in_place(self.solver.tangents_mut(), &mut r[..k]);
+        if flow_growth.is_some() {
+            // Householder leaves each column's sign free; carry +f/|f|, so the defect compares
+            // like with like.
+            let f = *self.solver.dy();
+            let q0 = &mut self.solver.tangents_mut()[0];
+            if q0.iter().zip(&f).map(|(a, b)| a * b).sum::<f64>() < 0.0 {
+                q0.iter_mut().for_each(|x| *x = -*x);
+            }
         }
-        let mut m = [0.0; N];
-        for j in 0..self.k {
-            m[j] = self.block_log[j] / d;
-        }
-        self.blocks.push(m);
-        self.block_start = t;
-        self.block_log = [0.0; N];
-        self.log_at_block = self.log_sum;
-        self.t_at_block = t - self.t_measure_start;
-        self.trace_at_block = self.trace_running;
-    }
-
-    /// End the current block here (after a QR). With blocks ending at the same phase of a
-    /// Poincaré section, the bounded oscillation of the tangent norms along a regular orbit
-    /// no longer shows up as noise in the block means: the standard errors then measure the
-    /// dynamics, not where the blocks happened to end.
-    pub fn close_block(&mut self) {
+        self.t_last_qr = self.solver.t();
         if !self.measuring {
-            return;
+            return Ok(());
         }
-        self.qr_now();
-        self.push_block();
+        // Column 0 of the exact mode holds ln(|f| / |f at the start|), not an exponent.
+        if let Some(g) = flow_growth {
+            r[0] = g.exp();
+        }
+        for j in 0..k {
+            self.total.log[j] += r[j].ln();
+        }
+        self.total.t = self.t_last_qr - self.t_measure_start;
+        self.total.trace = self.trace_running;
+        self.total.defect = self.defect.log;
+        if self.total.t >= self.next_time_mark * (1.0 - 1e-12) {
+            self.time_marks.push(self.total);
+            while self.next_time_mark <= self.total.t * (1.0 + 1e-12) {
+                self.next_time_mark += self.time_block;
+            }
+        }
+        Ok(())
     }
 
-    /// The spectrum over the completed blocks only (their ends chosen by `close_block`),
-    /// with standard errors from `n_batches` batches of blocks (see [`Tracker::stderr_batched`]).
-    pub fn estimate_at_blocks(&self, n_batches: usize) -> Spectrum {
-        let mut s = self.estimate();
-        if self.t_at_block <= 0.0 {
-            return s;
+    /// End a block here (after a QR): with blocks ending at the same phase of a Poincaré
+    /// section, the bounded oscillation of the tangent norms along a regular orbit no longer
+    /// shows up as noise in the block means.
+    pub fn close_block(&mut self) -> Result<(), LyapunovError> {
+        if !self.measuring {
+            return Ok(());
         }
-        let mut pairs: Vec<(f64, f64)> = (0..self.k)
+        self.qr_now()?;
+        if self.total.t > self.closed_marks.last().map_or(0.0, |m| m.t) {
+            self.closed_marks.push(self.total);
+        }
+        Ok(())
+    }
+
+    /// The block boundaries of one series; `[0]` is the start of the measurement.
+    pub fn marks(&self, blocks: Blocks) -> &[Mark<N>] {
+        match blocks {
+            Blocks::Time => &self.time_marks,
+            Blocks::Closed => &self.closed_marks,
+        }
+    }
+
+    /// The totals at the last QR.
+    pub fn total(&self) -> &Mark<N> {
+        &self.total
+    }
+
+    /// The columns that carry measured exponents (all but the flow column of the exact mode).
+    fn measured_columns(&self) -> std::ops::Range<usize> {
+        match self.zero {
+            ZeroMode::Exact => 1..self.cols,
+            ZeroMode::Measured => 0..self.cols,
+        }
+    }
+
+    /// The spectrum at `marks(blocks)[end]`, with standard errors from `n_batches` batches of
+    /// that series' blocks up to it.
+    pub fn estimate_at(&self, blocks: Blocks, end: usize, n_batches: usize) -> Spectrum {
+        let marks = self.marks(blocks);
+        let m = marks[end];
+        let rates: Vec<(f64, f64)> = self
+            .measured_columns()
+            .map(|j| (m.rate(j), exponent_stderr(marks, end, j, n_batches)))
+            .collect();
+        self.spectrum_of(&rates, &m)
+    }
+
+    /// The spectrum at the last QR, with standard errors from `n_batches` batches of the time
+    /// blocks completed by then.
+    pub fn estimate(&self, n_batches: usize) -> Spectrum {
+        let end = self.time_marks.len() - 1;
+        let rates: Vec<(f64, f64)> = self
+            .measured_columns()
             .map(|j| {
-                (
-                    self.log_at_block[j] / self.t_at_block,
-                    self.stderr_batched(j, n_batches),
-                )
+                let rate = if self.total.t > 0.0 {
+                    self.total.rate(j)
+                } else {
+                    f64::NAN
+                };
+                (rate, exponent_stderr(&self.time_marks, end, j, n_batches))
             })
             .collect();
-        pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
-        s.exponents = pairs.iter().map(|p| p.0).collect();
-        s.stderr = pairs.iter().map(|p| p.1).collect();
-        s.trace_mean = self.trace_at_block / self.t_at_block;
-        s.t_measured = self.t_at_block;
-        s.kaplan_yorke = kaplan_yorke(&s.exponents);
-        s.liouville_mismatch = self.liouville_mismatch(&s.exponents, s.trace_mean);
-        s
+        self.spectrum_of(&rates, &self.total)
     }
 
-    /// Running exponents (in QR order, which is descending once the tangents have aligned).
-    pub fn running(&self, out: &mut [f64]) {
-        let t = self.t_measured();
-        for j in 0..self.k {
-            out[j] = if t > 0.0 {
-                self.log_sum[j] / t
-            } else {
-                f64::NAN
-            };
-        }
-    }
-
-    /// Number of completed blocks.
-    pub fn n_blocks(&self) -> usize {
-        self.blocks.len()
-    }
-
-    /// Standard error of exponent `j` from the completed blocks (NaN with fewer than 2).
-    pub fn stderr(&self, j: usize) -> f64 {
-        let nb = self.blocks.len();
-        if nb < 2 {
-            return f64::NAN;
-        }
-        let mean = self.blocks.iter().map(|b| b[j]).sum::<f64>() / nb as f64;
-        let var = self
-            .blocks
-            .iter()
-            .map(|b| (b[j] - mean).powi(2))
-            .sum::<f64>()
-            / (nb - 1) as f64;
-        (var / nb as f64).sqrt()
-    }
-
-    /// Standard error of exponent `j` from `n_batches` batches of consecutive blocks
-    /// (batch means; Flyvbjerg & Petersen 1989). Where the log growth of a tangent norm is a
-    /// bounded oscillation (the zero exponent of a regular orbit), neighbouring blocks are
-    /// anti-correlated and the block-level error is too large by about √(blocks per batch);
-    /// batches remove most of that, and for independent blocks they give the same answer
-    /// with fewer degrees of freedom. NaN with fewer than `2 · n_batches` blocks.
-    pub fn stderr_batched(&self, j: usize, n_batches: usize) -> f64 {
-        let nb = self.blocks.len();
-        if n_batches < 2 || nb < 2 * n_batches {
-            return f64::NAN;
-        }
-        let per = nb / n_batches;
-        let skip = nb - per * n_batches;
-        let means: Vec<f64> = (0..n_batches)
-            .map(|b| {
-                let r = skip + b * per..skip + (b + 1) * per;
-                self.blocks[r].iter().map(|m| m[j]).sum::<f64>() / per as f64
-            })
-            .collect();
-        let mean = means.iter().sum::<f64>() / n_batches as f64;
-        let var = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (n_batches - 1) as f64;
-        (var / n_batches as f64).sqrt()
-    }
-
-    /// Time average of trace J over the measured window.
-    pub fn trace_mean(&self) -> f64 {
-        let t = self.t_measured();
-        if t > 0.0 {
-            self.trace_at_qr / t
-        } else {
-            f64::NAN
-        }
-    }
-
-    /// The spectrum so far.
-    pub fn estimate(&self) -> Spectrum {
-        let mut ex = vec![0.0; self.k];
-        self.running(&mut ex);
-        let mut pairs: Vec<(f64, f64)> = (0..self.k).map(|j| (ex[j], self.stderr(j))).collect();
-        pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let exponents: Vec<f64> = pairs.iter().map(|p| p.0).collect();
-        let stderr: Vec<f64> = pairs.iter().map(|p| p.1).collect();
-        let trace_mean = self.trace_mean();
-        let liouville_mismatch = self.liouville_mismatch(&exponents, trace_mean);
+    fn spectrum_of(&self, rates: &[(f64, f64)], m: &Mark<N>) -> Spectrum {
+        let (exponents, stderr, zero_index) = ordered(rates, self.zero);
+        let trace_mean = if m.t > 0.0 { m.trace / m.t } else { f64::NAN };
+        let flow_rate = match self.zero {
+            ZeroMode::Exact if m.t > 0.0 => m.log[0] / m.t,
+            _ => 0.0,
+        };
+        let d = derived(&exponents, trace_mean, self.cols == N, flow_rate);
+        let flow_defect = (self.zero == ZeroMode::Exact && m.t > 0.0).then(|| {
+            let mut r = self.defect.result(m.t, m.log[0]);
+            r.rate = m.defect / m.t;
+            r
+        });
         Spectrum {
-            kaplan_yorke: kaplan_yorke(&exponents),
+            kaplan_yorke: d.kaplan_yorke,
+            liouville_mismatch: d.liouville_mismatch,
             exponents,
             stderr,
+            zero_index,
             trace_mean,
-            liouville_mismatch,
-            t_measured: self.t_measured(),
+            t_measured: m.t,
+            flow_defect,
             stats: *self.solver.stats(),
             history: Vec::new(),
             final_state: self.solver.y().to_vec(),
@@ -348,11 +343,12 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
         }
     }
 
-    /// `|Σλ − ⟨tr J⟩| / |⟨tr J⟩|` when the full spectrum was computed.
-    fn liouville_mismatch(&self, exponents: &[f64], trace_mean: f64) -> Option<f64> {
-        (self.k == N).then(|| {
-            let sum: f64 = exponents.iter().sum();
-            (sum - trace_mean).abs() / trace_mean.abs().max(f64::MIN_POSITIVE)
-        })
+    /// The running exponents, ordered as a [`Spectrum`] reports them.
+    pub fn running(&self) -> Vec<f64> {
+        let rates: Vec<(f64, f64)> = self
+            .measured_columns()
+            .map(|j| (self.total.rate(j), 0.0))
+            .collect();
+        ordered(&rates, self.zero).0
     }
 }

@@ -3,10 +3,10 @@
 //! `cargo test --profile ci` (see README). Heavier convergence runs are `#[ignore]`d and run
 //! by `just test-long`.
 
-use peel_lyapunov::{floquet, spectrum, Settings};
+use peel_lyapunov::{floquet, spectrum, Settings, ZeroMode};
 use peel_model::{Params, TapeModel};
 use peel_solver::events::Direction;
-use peel_solver::problems::{LinearStiff, Lorenz, Rossler, VanDerPolMu};
+use peel_solver::problems::{FastUnstable, LinearStiff, Lorenz, Rossler, VanDerPolMu};
 use peel_solver::{Config, Rodas};
 
 fn tight() -> Config {
@@ -17,9 +17,10 @@ fn tight() -> Config {
 }
 
 /// Lorenz (σ = 10, ρ = 28, β = 8/3): (0.9056, 0, −14.5723) (Sprott 2003, App. A; Viswanath
-/// 1998 gives λ1 = 0.905630...), within (0.02, 0.01, 0.05); the sum is −(σ + 1 + β).
+/// 1998 gives λ1 = 0.905630...), within (0.02, 0, 0.05); the sum is −(σ + 1 + β). With the
+/// exact zero the flow direction is the first column and the zero stands second, exactly.
 #[test]
-fn lorenz_spectrum() {
+fn lorenz_spectrum_with_the_exact_zero() {
     let p = Lorenz::CLASSICAL;
     let s = Settings {
         k: 3,
@@ -30,11 +31,13 @@ fn lorenz_spectrum() {
         ..Settings::default()
     };
     let sp = spectrum(&p, &tight(), 0.0, p.initial(), &s, None).unwrap();
+    assert_eq!(sp.zero_index, Some(1));
+    assert_eq!(sp.exponents[1], 0.0);
     let want = [0.9056, 0.0, -14.5723];
-    let tol = [0.02, 0.01, 0.05];
+    let tol = [0.02, 0.0, 0.05];
     for j in 0..3 {
         assert!(
-            (sp.exponents[j] - want[j]).abs() < tol[j],
+            (sp.exponents[j] - want[j]).abs() <= tol[j],
             "λ{} = {} (±{}), want {} ± {}",
             j + 1,
             sp.exponents[j],
@@ -58,12 +61,27 @@ fn lorenz_spectrum() {
         "D_KY = {}",
         sp.kaplan_yorke
     );
+    // The measured zero (every column generic) agrees on the others and finds 0 within 0.01.
+    let measured = Settings {
+        zero: ZeroMode::Measured,
+        t_measure: 2000.0,
+        ..s
+    };
+    let sm = spectrum(&p, &tight(), 0.0, p.initial(), &measured, None).unwrap();
+    assert!(sm.zero_index.is_none());
+    assert!(sm.exponents[1].abs() < 0.01, "{:?}", sm.exponents);
+    assert!(
+        (sm.exponents[0] - want[0]).abs() < 0.03,
+        "{:?}",
+        sm.exponents
+    );
 }
 
 /// Rössler (a = b = 0.2, c = 5.7): λ1 ≈ 0.071 (Sprott 2003 gives 0.0714; Wolf et al. 1985
-/// 0.09 — sources disagree on λ3, so the invariant is tested: Σλ = ⟨a + x − c⟩).
+/// 0.09 — sources disagree on λ3, so the invariant is tested: Σλ = ⟨a + x − c⟩); the zero is
+/// exact and second.
 #[test]
-fn rossler_leading_exponent_and_liouville() {
+fn rossler_leading_exponent_exact_zero_and_liouville() {
     let p = Rossler::CLASSICAL;
     let s = Settings {
         k: 3,
@@ -79,7 +97,7 @@ fn rossler_leading_exponent_and_liouville() {
         sp.exponents[0],
         sp.stderr[0]
     );
-    assert!(sp.exponents[1].abs() < 0.01, "λ2 = {}", sp.exponents[1]);
+    assert_eq!((sp.zero_index, sp.exponents[1]), (Some(1), 0.0));
     assert!(
         sp.liouville_mismatch.unwrap() < 1e-4,
         "mismatch {:?}",
@@ -88,6 +106,7 @@ fn rossler_leading_exponent_and_liouville() {
 }
 
 /// y' = A y: the exponents are the real parts of A's eigenvalues, exactly (−1, −10, −1e3, −1e4).
+/// The orbit falls into the equilibrium at the origin, so every exponent is measured.
 #[test]
 fn linear_system_exponents_are_eigenvalues() {
     let case = LinearStiff::default();
@@ -96,6 +115,7 @@ fn linear_system_exponents_are_eigenvalues() {
     // R's diagonal over each interval is exactly exp(λ_j τ).
     let s = Settings {
         k: 4,
+        zero: ZeroMode::Measured,
         transient: 0.0,
         tangent_transient: 5.0,
         t_measure: 5.0,
@@ -116,14 +136,26 @@ fn linear_system_exponents_are_eigenvalues() {
 }
 
 /// A stable fixed point of the tape model (V = 0.3, outside the unstable window): started
-/// on it, the exponents are the real parts of the Jacobian's eigenvalues there.
+/// on it, the exponents are the real parts of the Jacobian's eigenvalues there (measured: at
+/// an equilibrium there is no flow direction, and the exact zero is refused).
 #[test]
 fn tape_stable_fixed_point_exponents_are_eigenvalue_real_parts() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 0.3).unwrap()).unwrap();
     let st = m.stability().unwrap();
     assert!(st.stable);
+    let exact = Settings {
+        k: 4,
+        transient: 0.0,
+        ..Settings::default()
+    };
+    let e = spectrum(&m, &tight(), 0.0, m.fixed_point(), &exact, None).unwrap_err();
+    assert!(
+        matches!(e, peel_lyapunov::LyapunovError::NoFlow { .. }),
+        "{e}"
+    );
     let s = Settings {
         k: 4,
+        zero: ZeroMode::Measured,
         transient: 0.0,
         tangent_transient: 2.0,
         t_measure: 20.0,
@@ -153,10 +185,10 @@ fn tape_stable_fixed_point_exponents_are_eigenvalue_real_parts() {
     );
 }
 
-/// Van der Pol (μ = 1) limit cycle: one exponent is 0 (the flow direction), the other
-/// negative and equal to ⟨tr J⟩; Floquet on the same cycle agrees.
+/// Van der Pol (μ = 1) limit cycle: one exponent is 0 (the flow direction, exact here), the
+/// other negative and equal to ⟨tr J⟩; Floquet on the same cycle agrees.
 #[test]
-fn van_der_pol_limit_cycle() {
+fn van_der_pol_cycle_exact_zero_and_floquet_agree() {
     let p = VanDerPolMu::default();
     let s = Settings {
         k: 2,
@@ -166,7 +198,7 @@ fn van_der_pol_limit_cycle() {
         ..Settings::default()
     };
     let sp = spectrum(&p, &tight(), 0.0, p.initial(), &s, None).unwrap();
-    assert!(sp.exponents[0].abs() < 2e-3, "λ1 = {}", sp.exponents[0]);
+    assert_eq!((sp.zero_index, sp.exponents[0]), (Some(0), 0.0));
     assert!(sp.exponents[1] < -0.5, "λ2 = {}", sp.exponents[1]);
     assert!(sp.liouville_mismatch.unwrap() < 1e-5);
     // Floquet: section y1 = 0 upward... (x crosses 0 with x' = y > 0).
@@ -249,9 +281,9 @@ fn tape_tangents_match_finite_differences_of_the_flow() {
 }
 
 /// Paper, Fig. 3(e): at (I, m, V) = (1e-2, 0.1, 1) the largest exponent is about 4.4 1/s.
-/// k = 1 with the tangent inside the error control; 1000 s measured.
+/// k = 1 (the flow column plus one) with the tangents inside the error control; 1000 s measured.
 #[test]
-fn tape_chaotic_point_leading_exponent() {
+fn tape_chaotic_point_leading_exponent_is_the_papers() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
     let mut y0 = m.fixed_point();
     y0[3] *= 1.01;
@@ -273,9 +305,9 @@ fn tape_chaotic_point_leading_exponent() {
     );
 }
 
-/// Full spectrum at the chaotic point: Liouville holds to 1e-3, one exponent is within three
-/// standard errors of zero, and λ1 > 3. The fourth (fast, ≈ −2e4 1/s) column is what makes
-/// this expensive; 60 s measured.
+/// Full spectrum at the chaotic point with the measured zero: Liouville holds to 1e-3, one
+/// exponent is within three standard errors of zero, and λ1 > 3. The fourth (fast, ≈ −2e4
+/// 1/s) column is what makes this expensive; 60 s measured.
 #[test]
 fn tape_chaotic_point_full_spectrum_invariants() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
@@ -287,6 +319,7 @@ fn tape_chaotic_point_full_spectrum_invariants() {
         tangent_transient: 5.0,
         t_measure: 60.0,
         n_blocks: 12,
+        zero: ZeroMode::Measured,
         ..Settings::default()
     };
     let sp = spectrum(&m, &Config::default(), 0.0, y0, &s, None).unwrap();
@@ -308,8 +341,8 @@ fn tape_chaotic_point_full_spectrum_invariants() {
     assert!(sp.exponents[0] > 3.0, "λ1 = {}", sp.exponents[0]);
 }
 
-/// Paper, Fig. 4(b),(d): at (1e-2, 0.1, 4) a simple limit cycle. QR: λ1 within 0.01 of 0,
-/// the others negative; Floquet exponents agree with QR.
+/// Paper, Fig. 4(b),(d): at (1e-2, 0.1, 4) a simple limit cycle. QR with the measured zero: λ1
+/// within 0.01 of 0, the others negative; Floquet exponents agree with QR.
 #[test]
 fn tape_periodic_point_qr_and_floquet_agree() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 4.0).unwrap()).unwrap();
@@ -325,6 +358,7 @@ fn tape_periodic_point_qr_and_floquet_agree() {
         transient: 0.0,
         tangent_transient: 5.0,
         t_measure: 400.0,
+        zero: ZeroMode::Measured,
         ..Settings::default()
     };
     let sp = spectrum(&m, &cfg, 200.0, y, &s, None).unwrap();
@@ -355,5 +389,59 @@ fn tape_periodic_point_qr_and_floquet_agree() {
         fl.exponents[1..].iter().all(|&l| l < -0.1),
         "{:?}",
         fl.exponents
+    );
+}
+
+/// A tangent direction expanding at 1e5 1/s that the state (at rest at the origin) never
+/// sees, over a 2-ms window ([`FastUnstable`]): the exponents are the eigenvalues exactly
+/// (1e5, −1, −1e5). Tangents outside the error control with the growth cap (`h λ+ ≤ 0.5`) get
+/// them; without the cap the steps grow until Rodas4's stability function at `h λ+ ≫ 1` is
+/// nowhere near `e^{h λ+}` and λ1 comes out wrong; tangents inside the error control are
+/// right too (the embedded estimate rejects the large steps).
+#[test]
+fn fast_unstable_direction_needs_the_growth_cap_or_tangent_control() {
+    let case = FastUnstable::default();
+    let p = case.problem();
+    let want = case.exponents();
+    let s = Settings {
+        k: 3,
+        zero: ZeroMode::Measured,
+        transient: 0.0,
+        tangent_transient: 2e-4,
+        t_measure: 2e-3,
+        n_blocks: 4,
+        ..Settings::default()
+    };
+    let run = |cfg: Config| spectrum(&p, &cfg, 0.0, FastUnstable::Y0, &s, None).unwrap();
+    let uncontrolled = Config::default().with_tangent_error_control(false);
+    let capped = run(uncontrolled.clone().with_tangent_growth_cap(Some(0.5)));
+    let uncapped = run(uncontrolled.with_tangent_growth_cap(None));
+    let controlled = run(Config::default().with_tangent_growth_cap(None));
+    for (name, sp) in [("capped", &capped), ("controlled", &controlled)] {
+        for j in 0..3 {
+            assert!(
+                (sp.exponents[j] - want[j]).abs() < 1e-4 * want[j].abs().max(1e3),
+                "{name}: λ{} = {} vs {}",
+                j + 1,
+                sp.exponents[j],
+                want[j]
+            );
+        }
+    }
+    assert!(capped.stats.n_growth_capped > 0, "{:?}", capped.stats);
+    assert!(
+        (uncapped.exponents[0] - want[0]).abs() > 0.3 * want[0],
+        "without the cap λ1 = {} should be far from {}",
+        uncapped.exponents[0],
+        want[0]
+    );
+    eprintln!(
+        "λ1: capped {} ({} steps), uncapped {} ({} steps), controlled {} ({} steps)",
+        capped.exponents[0],
+        capped.stats.n_steps,
+        uncapped.exponents[0],
+        uncapped.stats.n_steps,
+        controlled.exponents[0],
+        controlled.stats.n_steps
     );
 }

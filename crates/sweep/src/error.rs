@@ -158,15 +158,12 @@ pub enum ClassifyError {
     /// The trajectory never reached the Poincaré section.
     #[error("no crossing of the section v = V in {t} s and the fixed point is not the attractor")]
     NoCrossing { t: f64 },
-    /// The wall-time budget ran out before the transient ended (the class is `undecided`).
-    #[error("wall budget of {budget_s} s exceeded during the transient at t = {t}")]
-    WallBudgetInTransient { budget_s: f64, t: f64 },
-    /// The wall-time budget ran out before the exponents decided (`undecided`).
-    #[error("wall budget of {budget_s} s exceeded after {t_measured} s measured")]
-    WallBudgetMeasuring { budget_s: f64, t_measured: f64 },
-    /// The section repeats with a period, but the cycle is not stable (`undecided`).
-    #[error("section repeats with period {period} but a Floquet exponent is {exponent:.3e} >= 0")]
-    UnstableCycle { period: usize, exponent: f64 },
+    /// The wall-time budget ran out before a decision (the class is `undecided`).
+    #[error("wall budget of {budget_s} s exceeded")]
+    WallBudget { budget_s: f64 },
+    /// A classifier setting is out of range.
+    #[error("{message}")]
+    Settings { message: String },
     /// The classifier gave numbers that JSON cannot hold (cleared; the class is `failed`).
     /// `earlier` is the message of the error the result already had.
     #[error(
@@ -207,9 +204,8 @@ impl ClassifyError {
             ClassifyError::Solver(_) => ErrorKind::Solver,
             ClassifyError::Lyapunov(_) => ErrorKind::Lyapunov,
             ClassifyError::NoCrossing { .. } => ErrorKind::NoCrossing,
-            ClassifyError::WallBudgetInTransient { .. }
-            | ClassifyError::WallBudgetMeasuring { .. } => ErrorKind::WallBudget,
-            ClassifyError::UnstableCycle { .. } => ErrorKind::UnstableCycle,
+            ClassifyError::WallBudget { .. } => ErrorKind::WallBudget,
+            ClassifyError::Settings { .. } => ErrorKind::Settings,
             ClassifyError::NonFinite { .. } => ErrorKind::NonFinite,
             ClassifyError::Panic { .. } => ErrorKind::Panic,
             ClassifyError::Synthetic { .. } => ErrorKind::Synthetic,
@@ -227,7 +223,9 @@ pub enum ErrorKind {
     Lyapunov,
     NoCrossing,
     WallBudget,
+    /// Read back from files of earlier versions, whose classifier could record it.
     UnstableCycle,
+    Settings,
     NonFinite,
     Panic,
     Synthetic,

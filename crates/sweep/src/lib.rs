@@ -25,7 +25,7 @@
 
 mod axis;
 mod class;
-mod classify;
+pub mod classify;
 pub mod definition;
 mod error;
 mod fields;
@@ -43,7 +43,7 @@ pub use classify::{classify, ClassifierSettings};
 pub use definition::{Axes, Axis, Range, SweepDefinition};
 pub use error::{ClassifyError, ErrorKind, SweepError};
 pub use merge::{merge, MergeReport};
-pub use result::{PointError, PointResult};
+pub use result::{ExponentKind, PointError, PointResult};
 pub use runner::{run, run_with, Progress, RunOptions};
 pub use shard::Shard;
 pub use summary::{ClassCounts, SweepSummary};

@@ -1,10 +1,31 @@
 //! The record of one classified point: one JSON line of `points.jsonl` ([`PointResult`]),
 //! with what went wrong, if anything, as a [`PointError`] (`{"kind", "message"}`).
 
+use peel_lyapunov::FlowDefect;
+use peel_model::Params;
 use peel_solver::Stats;
 use serde::{Deserialize, Serialize};
 
+use crate::classify::Evidence;
 use crate::{Class, ClassifierSettings, ClassifyError, ErrorKind};
+
+/// What an entry of `exponents` is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExponentKind {
+    /// The flow's zero, exact by construction (the QR's first column is the flow direction;
+    /// a cycle's trivial multiplier).
+    ExactZero,
+    /// A QR (Lyapunov) exponent with its standard error.
+    Measured,
+    /// A Floquet exponent of a resolved multiplier.
+    Floquet,
+    /// A Floquet exponent whose multiplier is below the monodromy matrix's resolution: the
+    /// true exponent is below this value.
+    UpperBound,
+    /// The real part of an eigenvalue of the Jacobian at a stable fixed point.
+    Eigenvalue,
+}
 
 /// One classified point with its evidence. Field names are the `points.jsonl` keys.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -18,6 +39,9 @@ pub struct PointResult {
     pub exponents: Vec<f64>,
     /// Standard errors of `exponents` (0 where exact, as for Floquet and fixed points).
     pub stderr: Vec<f64>,
+    /// What each entry of `exponents` is (exact zero, measured, Floquet, upper bound, eigenvalue).
+    #[serde(default)]
+    pub exponent_kinds: Vec<ExponentKind>,
     /// Period (s), for periodic and long-periodic points.
     pub period: Option<f64>,
     /// Distinct section points per period (periodic), or section points seen (otherwise).
@@ -27,6 +51,16 @@ pub struct PointResult {
     /// Time over which the evidence was measured (s).
     pub t_measured: f64,
     pub liouville_mismatch: Option<f64>,
+    /// The flow-direction defect of the tangent map over the measurement (QR verdicts).
+    #[serde(default)]
+    pub flow_tangent_defect: Option<FlowDefect>,
+    /// The state tolerance the exponents were measured with (the settings' `rtol`, or tighter
+    /// where the flow-direction defect asked for it).
+    #[serde(default)]
+    pub measured_rtol: Option<f64>,
+    /// What each stage of the classifier found and how it decided.
+    #[serde(default)]
+    pub evidence: Evidence,
     pub stats: Stats,
     pub wall_s: f64,
     pub settings: ClassifierSettings,
@@ -36,6 +70,32 @@ pub struct PointResult {
 }
 
 impl PointResult {
+    /// An `undecided` record of `params` with no evidence yet.
+    pub fn empty(params: &Params, settings: &ClassifierSettings) -> PointResult {
+        PointResult {
+            inertia: params.inertia,
+            mass: params.mass,
+            velocity: params.velocity,
+            class: Class::Undecided,
+            exponents: vec![],
+            stderr: vec![],
+            exponent_kinds: vec![],
+            period: None,
+            section_points: None,
+            t_transient: 0.0,
+            t_measured: 0.0,
+            liouville_mismatch: None,
+            flow_tangent_defect: None,
+            measured_rtol: None,
+            evidence: Evidence::default(),
+            stats: Stats::default(),
+            wall_s: 0.0,
+            settings: settings.clone(),
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            error: None,
+        }
+    }
+
     /// The result with the fields that depend on the machine (wall time) cleared, for
     /// comparisons between runs.
     pub fn without_timing(&self) -> PointResult {

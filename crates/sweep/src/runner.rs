@@ -342,22 +342,9 @@ pub fn failed_record(
     error: ClassifyError,
 ) -> PointResult {
     PointResult {
-        inertia: params.inertia,
-        mass: params.mass,
-        velocity: params.velocity,
         class: Class::Failed,
-        exponents: vec![],
-        stderr: vec![],
-        period: None,
-        section_points: None,
-        t_transient: 0.0,
-        t_measured: 0.0,
-        liouville_mismatch: None,
-        stats: Default::default(),
-        wall_s: 0.0,
-        settings: settings.clone(),
-        version: env!("CARGO_PKG_VERSION").to_string(),
         error: Some(error.into()),
+        ..PointResult::empty(params, settings)
     }
 }
 
@@ -392,6 +379,28 @@ fn json_safe(mut r: PointResult) -> PointResult {
             bad.push(name);
             *x = None;
         }
+    }
+    if r.flow_tangent_defect.is_some_and(|d| {
+        ![d.rate, d.max_relative, d.rms_relative, d.flow_norm_rate]
+            .iter()
+            .all(|x| x.is_finite())
+    }) {
+        bad.push("flow_tangent_defect");
+        r.flow_tangent_defect = None;
+    }
+    // The evidence is detail: a number in it that JSON cannot hold drops its numbers (the
+    // chain of evidence in words stays) rather than the point.
+    let round_trips = serde_json::to_value(&r.evidence)
+        .ok()
+        .and_then(|v| serde_json::from_value::<crate::classify::Evidence>(v).ok())
+        .is_some();
+    if !round_trips {
+        let mut chain = std::mem::take(&mut r.evidence.chain);
+        chain.push("(the evidence held non-finite numbers; they were dropped)".into());
+        r.evidence = crate::classify::Evidence {
+            chain,
+            ..Default::default()
+        };
     }
     if bad.is_empty() {
         return r;

@@ -51,9 +51,6 @@ fn fake(p: &Params) -> PointResult {
         Class::Chaotic,
     ][k];
     PointResult {
-        inertia: p.inertia,
-        mass: p.mass,
-        velocity: p.velocity,
         class,
         exponents: vec![p.inertia.ln(), -p.mass, 1.0 / 3.0],
         stderr: vec![1e-3, 0.0, 0.1],
@@ -62,11 +59,8 @@ fn fake(p: &Params) -> PointResult {
         t_transient: 100.0 * p.mass,
         t_measured: 1000.0 / 7.0,
         liouville_mismatch: Some(1e-9 * p.velocity),
-        stats: Default::default(),
-        wall_s: 0.0,
-        settings: ClassifierSettings::default(),
-        version: "test".into(),
         error: None,
+        ..PointResult::empty(p, &ClassifierSettings::default())
     }
 }
 
@@ -419,13 +413,7 @@ fn errors_are_recorded_by_kind_and_old_string_errors_still_read() {
         let mut r = fake(p);
         if *p == pts[0] {
             r.class = Class::Undecided;
-            r.error = Some(
-                peel_sweep::ClassifyError::UnstableCycle {
-                    period: 3,
-                    exponent: 0.25,
-                }
-                .into(),
-            );
+            r.error = Some(peel_sweep::ClassifyError::NoCrossing { t: 1.5 }.into());
         }
         r
     };
@@ -434,8 +422,8 @@ fn errors_are_recorded_by_kind_and_old_string_errors_still_read() {
     let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
     assert_eq!(
         first["error"],
-        serde_json::json!({"kind": "unstable_cycle",
-            "message": "section repeats with period 3 but a Floquet exponent is 2.500e-1 >= 0"})
+        serde_json::json!({"kind": "no_crossing",
+            "message": "no crossing of the section v = V in 1.5 s and the fixed point is not the attractor"})
     );
     // A directory written before errors had kinds: the message alone, as a string.
     let old: Vec<String> = text
@@ -449,7 +437,7 @@ fn errors_are_recorded_by_kind_and_old_string_errors_still_read() {
             v.to_string()
         })
         .collect();
-    assert!(old[0].contains(r#""error":"section repeats"#), "{}", old[0]);
+    assert!(old[0].contains(r#""error":"no crossing"#), "{}", old[0]);
     fs::write(dir.join(POINTS_FILE), old.join("\n") + "\n").unwrap();
     let s = run_with(&d, &opts(&dir, 1), with_error, quiet).unwrap();
     assert_eq!((s.resumed, s.computed), (3, 24));
@@ -463,10 +451,7 @@ fn errors_are_recorded_by_kind_and_old_string_errors_still_read() {
     );
     for (message, kind) in [
         ("classifier panicked: boom", ErrorKind::Panic),
-        (
-            "wall budget of 10 s exceeded after 3 s measured",
-            ErrorKind::WallBudget,
-        ),
+        ("wall budget of 10 s exceeded", ErrorKind::WallBudget),
         (
             "fake classifier (--fake-classify-ms 0)",
             ErrorKind::Synthetic,

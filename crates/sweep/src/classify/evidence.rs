@@ -1,0 +1,155 @@
+//! The evidence behind a verdict, recorded with it (the `evidence` object of a points.jsonl
+//! line): what each stage measured and how it decided, and the chain of it in words.
+
+use peel_lyapunov::psd::SpectrumSummary;
+use peel_lyapunov::zero_one::ZeroOne;
+use peel_lyapunov::{FloquetLiouville, FlowDefect};
+use serde::{Deserialize, Serialize};
+
+use super::windows::Trend;
+use crate::Class;
+
+/// Everything the stages found; a stage that did not run leaves its entry out.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Evidence {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stability: Option<StabilityEvidence>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transient: Option<TransientEvidence>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub period: Option<PeriodEvidence>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exponents: Option<ExponentEvidence>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub zero_one: Option<IndicatorEvidence<ZeroOne>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spectrum: Option<IndicatorEvidence<SpectrumSummary>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recheck: Option<RecheckEvidence>,
+    /// The chain of evidence in words, stage by stage.
+    pub chain: Vec<String>,
+}
+
+impl Evidence {
+    pub(crate) fn say(&mut self, s: impl Into<String>) {
+        self.chain.push(s.into());
+    }
+}
+
+/// Linear stability and the decay of the perturbation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StabilityEvidence {
+    /// All eigenvalues of the Jacobian at the fixed point have negative real parts.
+    pub stable: bool,
+    /// The largest real part (1/s).
+    pub max_real_part: f64,
+    /// How long the run from the perturbed start was followed (s), and the most it could be.
+    pub t_followed: f64,
+    pub t_allowed: f64,
+    /// The decay rate of the distance's envelope over the last windows (1/s), if measured.
+    pub envelope_rate: Option<f64>,
+    /// `(t, largest scaled distance)` per window.
+    pub envelope: Vec<(f64, f64)>,
+    /// Whether the run came back to the fixed point.
+    pub returned: bool,
+}
+
+/// The transient: windows and the trend test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TransientEvidence {
+    /// Window length (s) and the windows completed.
+    pub window_s: f64,
+    pub windows: usize,
+    /// When the attractor counted as reached (s), and whether the trend test passed.
+    pub t_end: f64,
+    pub stationary: bool,
+    /// The trend test that ended the transient (or the last one tried).
+    pub trend: Option<Trend>,
+    /// Times (s) at which the measurement found the attractor changed and started again.
+    pub restarts: Vec<f64>,
+}
+
+/// A period in the section and the Floquet analysis of the cycle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PeriodEvidence {
+    /// Period in crossings, distinct section points of one period, period (s).
+    pub crossings: usize,
+    pub distinct: usize,
+    pub period: f64,
+    /// `|μ_trivial − 1|`, and `|cos|` of the trivial eigenvector with the flow.
+    pub floquet_error: f64,
+    pub trivial_alignment: f64,
+    /// `|M f − f| / |f|` over the period.
+    pub flow_mismatch: f64,
+    pub max_nontrivial_modulus: f64,
+    /// Multipliers below this are not resolved; `resolved[i]` says which were.
+    pub resolution: f64,
+    pub resolved: Vec<bool>,
+    pub liouville: FloquetLiouville,
+    /// Whether the cycle was accepted, and why not if not.
+    pub accepted: bool,
+    pub rejected_because: Option<String>,
+}
+
+/// One look of the sequential test at a horizon.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Look {
+    /// The horizon (s) and the measured time of the block boundary it was taken at.
+    pub horizon: f64,
+    pub t: f64,
+    /// Non-trivial exponents, descending, and their confidence half-widths.
+    pub exponents: Vec<f64>,
+    pub bounds: Vec<f64>,
+    /// Standard errors from the section-aligned and the fixed-time blocks (the latter absent
+    /// with too few blocks).
+    pub stderr_section: Vec<f64>,
+    pub stderr_time: Vec<Option<f64>>,
+    /// What these numbers decided, if anything.
+    pub decided: Option<Class>,
+}
+
+/// The Lyapunov exponents and how they decided.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExponentEvidence {
+    /// The flow's zero is exact (the first tangent column is `f`); the non-trivial columns.
+    pub zero: String,
+    pub columns: usize,
+    /// Batches per estimate, the critical value per look (Student's t with `n_batches − 1`
+    /// degrees of freedom at `alpha / looks`, two-sided), and the number of looks planned.
+    pub n_batches: usize,
+    pub z: f64,
+    pub looks_planned: usize,
+    pub looks: Vec<Look>,
+    /// The flow-direction defect over the measurement.
+    pub flow_defect: Option<FlowDefect>,
+    /// The horizon that decided, if one did.
+    pub decided_at: Option<f64>,
+}
+
+/// What an indicator says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Indication {
+    Chaotic,
+    Regular,
+    Inconclusive,
+}
+
+/// A second indicator's numbers and what they indicate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IndicatorEvidence<T> {
+    pub value: T,
+    pub indicates: Indication,
+}
+
+/// The re-check at tighter tolerances.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RecheckEvidence {
+    pub rtol: f64,
+    pub tangent_tol: f64,
+    /// The class the exponents gave there, and the last look.
+    pub class: Option<Class>,
+    pub look: Option<Look>,
+    pub agrees: bool,
+}

@@ -1,0 +1,280 @@
+//! Stage 5, the Lyapunov exponents: QR with the flow direction as the first column (the zero
+//! is exact), the non-trivial exponents in blocks that end at section crossings, decided by a
+//! sequential test at a few fixed horizons; the windows and the section stay watched.
+//!
+//! - Horizons `lyap_min_s, 2 lyap_min_s, …, lyap_max_s` of measured time, `L` of them. At each,
+//!   the half-width of every exponent's confidence interval is `z · max(σ_section, σ_time)`:
+//!   the larger of two batch-means standard errors (`n_batches` batches of the section-aligned
+//!   blocks, and of fixed-time blocks of `block_s`), and `z` Student's critical value for
+//!   `n_batches − 1` degrees of freedom at `alpha / L` two-sided, so `L` looks together keep
+//!   the false-call probability below `alpha` (Bonferroni). A look decides as `verdict` says;
+//!   a flow-direction defect rate above `defect_max` stops the measurement (the pipeline then
+//!   measures again at tighter tolerances).
+//! - The windows go on: if the trend test over the windows since the measurement started
+//!   fails, the attractor has changed; the measurement stops, waits for `stationary_windows`
+//!   stationary windows again and starts afresh (at most `max_restarts` times).
+//! - If the section recurs with a period, the stage stops and hands over to the Floquet stage.
+//! - Along the measurement the `u`-coordinate of the section points (for the 0–1 test) and `F`
+//!   at a fixed rate (for its power spectrum) are collected.
+
+use peel_lyapunov::marks::exponent_stderr;
+use peel_lyapunov::psd::{SpectrumSummary, Welch};
+use peel_lyapunov::zero_one::{zero_one_test, ZeroOne};
+use peel_lyapunov::{Blocks, Spectrum, Tracker, ZeroMode};
+use peel_model::TapeModel;
+use peel_solver::events::{Direction, EventDetector};
+use peel_solver::{Config, Rodas, StepOutcome};
+
+use super::evidence::{ExponentEvidence, Look};
+use super::section::Section;
+use super::student_t::critical_value;
+use super::transient::Reached;
+use super::verdict::exponents_class;
+use super::Ctx;
+use crate::{Class, ClassifierSettings, ClassifyError};
+
+/// What the measurement found.
+pub(super) struct Measured {
+    /// The class the exponents decided (`None`: they did not).
+    pub class: Option<Class>,
+    pub evidence: ExponentEvidence,
+    /// The spectrum at the last look (the zero exact, in its place).
+    pub spectrum: Option<Spectrum>,
+    /// The section recurred with period `p` (crossings) at `(t, y)`.
+    pub period: Option<(usize, f64, [f64; 4])>,
+    /// The section as the measurement left it.
+    pub section: Section,
+    pub zero_one: Option<ZeroOne>,
+    pub psd: Option<SpectrumSummary>,
+    /// Times at which the attractor changed and the measurement started again.
+    pub restarts: Vec<f64>,
+    /// Why the exponents did not decide, when they did not.
+    pub why_not: Option<String>,
+    /// The measurement stopped at a look whose flow-direction defect exceeded `defect_max`.
+    pub defect_exceeded: bool,
+}
+
+/// The look at the current closed-block boundary.
+fn look<P: peel_solver::Problem<4>>(
+    tr: &Tracker<'_, P, 4>,
+    horizon: f64,
+    z: f64,
+    s: &ClassifierSettings,
+) -> (Look, Option<String>) {
+    let closed = tr.marks(Blocks::Closed);
+    let end = closed.len() - 1;
+    let m = closed[end];
+    let time = tr.marks(Blocks::Time);
+    let end_t = time
+        .iter()
+        .rposition(|x| x.t <= m.t * (1.0 + 1e-12))
+        .unwrap_or(0);
+    let mut rows: Vec<(f64, f64, f64, f64)> = (1..=s.k)
+        .map(|j| {
+            let (sc, st) = (
+                exponent_stderr(closed, end, j, s.n_batches),
+                exponent_stderr(time, end_t, j, s.n_batches),
+            );
+            let se = if st.is_finite() { sc.max(st) } else { sc };
+            (m.rate(j), z * se, sc, st)
+        })
+        .collect();
+    rows.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let exponents: Vec<f64> = rows.iter().map(|r| r.0).collect();
+    let bounds: Vec<f64> = rows.iter().map(|r| r.1).collect();
+    let defect = m.defect / m.t;
+    let (decided, why) = if defect.abs() > s.defect_max {
+        (
+            None,
+            Some(format!(
+                "the flow-direction defect {defect:.2e} 1/s exceeds {:.0e} 1/s",
+                s.defect_max
+            )),
+        )
+    } else {
+        (exponents_class(&exponents, &bounds, s), None)
+    };
+    let l = Look {
+        horizon,
+        t: m.t,
+        exponents,
+        bounds,
+        stderr_section: rows.iter().map(|r| r.2).collect(),
+        stderr_time: rows
+            .iter()
+            .map(|r| r.3.is_finite().then_some(r.3))
+            .collect(),
+        decided,
+    };
+    (l, why)
+}
+
+/// What a measurement collects and watches for, besides the exponents.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Watch {
+    /// Collect the 0–1 series and the spectrum of `F`.
+    pub indicators: bool,
+    /// Stop when the section recurs with a period (off after the Floquet stage rejected one).
+    pub periods: bool,
+}
+
+/// Measure from where the transient ended, with settings `s` and solver configuration `cfg`
+/// (the re-check passes tighter ones).
+pub(super) fn run(
+    ctx: &mut Ctx<'_>,
+    model: &TapeModel,
+    reached: &Reached,
+    s: &ClassifierSettings,
+    cfg: &Config,
+    watch: Watch,
+) -> Result<Measured, ClassifyError> {
+    let indicators = watch.indicators;
+    let horizons = s.horizons();
+    let z = critical_value(s.alpha / horizons.len() as f64, (s.n_batches - 1) as f64);
+    let solver = Rodas::new(model, cfg.clone(), reached.t, reached.y)?;
+    let mut tr = Tracker::new(solver, 1 + s.k, 0.0, ZeroMode::Exact, s.block_s)?;
+    let t0 = reached.t;
+    let hard_stop =
+        t0 + s.tangent_transient + (s.max_restarts + 1) as f64 * (s.lyap_max_s + s.t_transient_max);
+    tr.set_stop_time(hard_stop)?;
+    let mut windows = reached.windows.clone();
+    let mut section = reached.section.clone();
+    section.restart_series();
+    let mut reference = reached.stationary_from;
+    let v = model.params().velocity;
+    let k_force = model.params().constants.k;
+    let mut ev = EventDetector::new(move |y: &[f64; 4]| y[3] - v, Direction::Rising);
+    ev.prime(tr.solver());
+    let psd_dt = section
+        .mean_interval()
+        .map(|d| d / s.psd_samples_per_crossing)
+        .filter(|_| indicators);
+    let mut welch = Welch::new(s.psd_segment);
+    let mut next_sample = t0;
+    let mut evidence = ExponentEvidence {
+        zero: "exact".into(),
+        columns: 1 + s.k,
+        n_batches: s.n_batches,
+        z,
+        looks_planned: horizons.len(),
+        looks: vec![],
+        flow_defect: None,
+        decided_at: None,
+    };
+    let mut out = Measured {
+        class: None,
+        evidence: evidence.clone(),
+        spectrum: None,
+        period: None,
+        section: Section::new(1, 1),
+        zero_one: None,
+        psd: None,
+        restarts: vec![],
+        why_not: None,
+        defect_exceeded: false,
+    };
+    let (mut next_h, mut last_close) = (0usize, t0);
+    loop {
+        let step = tr.step()?;
+        ctx.tick_budget()?;
+        let sv = tr.solver();
+        windows.step(sv.t_prev(), sv.y_prev(), sv.t(), sv.y());
+        if let (Some(dt), true) = (psd_dt, tr.is_measuring()) {
+            while next_sample <= sv.t() {
+                welch.push(k_force * sv.dense_output(next_sample)[2]);
+                next_sample += dt;
+            }
+        }
+        let Some(c) = ev.check(tr.solver()) else {
+            if step == StepOutcome::ReachedStop {
+                out.why_not = Some("the time allowed ran out".into());
+                break;
+            }
+            continue;
+        };
+        section.push(c.t, &c.y);
+        if windows.crossing(c.t, &c.y) {
+            match reference {
+                Some(r) if !windows.trend(r, s.drift_rel).is_some_and(|t| t.stationary) => {
+                    // The attractor has moved on: measure again once it is stationary.
+                    out.restarts.push(c.t);
+                    reference = None;
+                    if out.restarts.len() > s.max_restarts {
+                        out.why_not = Some(format!(
+                            "the attractor changed {} times during the measurement",
+                            out.restarts.len()
+                        ));
+                        break;
+                    }
+                }
+                None => {
+                    if windows
+                        .trend_last(s.stationary_windows, s.drift_rel)
+                        .is_some_and(|t| t.stationary)
+                    {
+                        reference = Some(windows.done.len() - s.stationary_windows);
+                        tr.start_measuring()?;
+                        (next_h, last_close) = (0, c.t);
+                        evidence.looks.clear();
+                        section.restart_series();
+                        welch = Welch::new(s.psd_segment);
+                        next_sample = c.t;
+                    }
+                }
+                _ => {}
+            }
+        }
+        if reference.is_some() && watch.periods {
+            if let Some(p) = section.period(s.max_long_period, s.section_tol) {
+                out.period = Some((p, c.t, c.y));
+                break;
+            }
+        }
+        if !tr.is_measuring() {
+            if reference.is_some() && c.t - t0 >= s.tangent_transient {
+                tr.start_measuring()?;
+                last_close = c.t;
+                next_sample = c.t;
+            }
+            continue;
+        }
+        if c.t - last_close < s.block_s || reference.is_none() {
+            continue;
+        }
+        tr.close_block()?;
+        last_close = c.t;
+        if tr.t_measured() < horizons[next_h] {
+            continue;
+        }
+        let (l, why) = look(&tr, horizons[next_h], z, s);
+        out.spectrum = Some(tr.estimate_at(
+            Blocks::Closed,
+            tr.marks(Blocks::Closed).len() - 1,
+            s.n_batches,
+        ));
+        let decided = l.decided;
+        evidence.looks.push(l);
+        next_h += 1;
+        if decided.is_some() {
+            out.class = decided;
+            evidence.decided_at = Some(horizons[next_h - 1]);
+            break;
+        }
+        if next_h == horizons.len() {
+            out.why_not =
+                Some(why.unwrap_or_else(|| {
+                    format!("the exponents did not decide by {} s", s.lyap_max_s)
+                }));
+            break;
+        }
+    }
+    ctx.stats += *tr.solver().stats();
+    evidence.flow_defect = out.spectrum.as_ref().and_then(|sp| sp.flow_defect);
+    if indicators {
+        out.zero_one = zero_one_test(&section.series(), 100);
+        out.psd = welch.summary(0.02);
+    }
+    out.evidence = evidence;
+    out.section = section;
+    Ok(out)
+}

@@ -1,0 +1,136 @@
+//! The Poincaré section `v = V` crossed upward (slip onset): the recent section points for
+//! period detection, and the series of one coordinate for the 0–1 test.
+
+use std::collections::VecDeque;
+
+/// Section points `(α, ω, u)` with the bookkeeping for period detection.
+#[derive(Debug, Clone)]
+pub struct Section {
+    pts: VecDeque<[f64; 3]>,
+    times: VecDeque<f64>,
+    cap: usize,
+    /// Crossings seen in all.
+    pub count: usize,
+    /// `u` at the crossings, the latest `series_cap` of them (for the 0–1 test).
+    series: VecDeque<f64>,
+    series_cap: usize,
+}
+
+impl Section {
+    pub fn new(cap: usize, series_cap: usize) -> Self {
+        Section {
+            pts: VecDeque::with_capacity(cap),
+            times: VecDeque::with_capacity(cap),
+            cap,
+            count: 0,
+            series: VecDeque::new(),
+            series_cap,
+        }
+    }
+
+    pub fn push(&mut self, t: f64, y: &[f64; 4]) {
+        if self.pts.len() == self.cap {
+            self.pts.pop_front();
+            self.times.pop_front();
+        }
+        self.pts.push_back([y[0], y[1], y[2]]);
+        self.times.push_back(t);
+        self.count += 1;
+        if self.series.len() == self.series_cap {
+            self.series.pop_front();
+        }
+        self.series.push_back(y[2]);
+    }
+
+    /// Forget the 0–1 series (a new measurement starts).
+    pub fn restart_series(&mut self) {
+        self.series.clear();
+    }
+
+    pub fn series(&self) -> Vec<f64> {
+        self.series.iter().copied().collect()
+    }
+
+    /// Mean interval between the buffered crossings (s).
+    pub fn mean_interval(&self) -> Option<f64> {
+        let n = self.times.len();
+        (n >= 2).then(|| (self.times[n - 1] - self.times[0]) / (n - 1) as f64)
+    }
+
+    /// The interval of the last `p` crossings (s): the period, when `p` is one.
+    pub fn span_of_last(&self, p: usize) -> f64 {
+        let n = self.times.len();
+        self.times[n - 1] - self.times[n - 1 - p]
+    }
+
+    /// Scale per component: the magnitude of the section points plus floors, so that a
+    /// relative tolerance means the same on every point of the plane.
+    fn scales(&self) -> [f64; 3] {
+        let mut s: [f64; 3] = [1e-3, 1e-3, 1e-6];
+        for p in &self.pts {
+            for i in 0..3 {
+                s[i] = s[i].max(p[i].abs());
+            }
+        }
+        s
+    }
+
+    /// Smallest period `p ≤ max_p` confirmed over the last `max(p, 8)` points.
+    pub fn period(&self, max_p: usize, tol: f64) -> Option<usize> {
+        let n = self.pts.len();
+        let sc = self.scales();
+        (1..=max_p).find(|&p| {
+            let confirm = p.max(8);
+            if n < p + confirm {
+                return false;
+            }
+            (n - confirm..n).all(|i| {
+                let (a, b) = (&self.pts[i], &self.pts[i - p]);
+                (0..3).all(|c| (a[c] - b[c]).abs() <= tol * sc[c])
+            })
+        })
+    }
+
+    /// Distinct points of one period.
+    pub fn distinct(&self, p: usize, tol: f64) -> usize {
+        let n = self.pts.len();
+        let sc = self.scales();
+        let mut reps: Vec<[f64; 3]> = Vec::new();
+        for i in n - p..n {
+            let x = self.pts[i];
+            if !reps
+                .iter()
+                .any(|r| (0..3).all(|c| (r[c] - x[c]).abs() <= tol * sc[c]))
+            {
+                reps.push(x);
+            }
+        }
+        reps.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_the_smallest_period_and_its_distinct_points() {
+        let mut s = Section::new(100, 10);
+        for i in 0..40 {
+            let x = [0.1 * (i % 3) as f64, 1.0, 0.2 + 0.01 * (i % 3) as f64, 0.0];
+            s.push(i as f64 * 0.5, &x);
+        }
+        assert_eq!(s.period(10, 1e-9), Some(3));
+        assert_eq!(s.distinct(3, 1e-9), 3);
+        assert_eq!(s.count, 40);
+        assert_eq!(s.series().len(), 10);
+        assert!((s.mean_interval().unwrap() - 0.5).abs() < 1e-12);
+        assert!((s.span_of_last(3) - 1.5).abs() < 1e-12);
+        // A drift, however slow, is no period at a tolerance below it.
+        let mut s = Section::new(100, 10);
+        for i in 0..40 {
+            s.push(i as f64, &[1.0 + 1e-4 * i as f64, 1.0, 0.2, 0.0]);
+        }
+        assert_eq!(s.period(10, 1e-5), None);
+    }
+}

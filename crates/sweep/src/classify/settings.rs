@@ -1,0 +1,238 @@
+//! [`ClassifierSettings`]: every threshold the classifier uses, recorded with each verdict.
+
+use peel_solver::Config;
+use serde::{Deserialize, Serialize};
+
+/// Every threshold the classifier uses; recorded with each verdict. The stages that use each
+/// group are described in the module docs of `classify`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ClassifierSettings {
+    /// State tolerances of the integrator.
+    pub rtol: f64,
+    pub atol: f64,
+    /// Tolerance of the tangent columns (relative and absolute; they are normalised at each QR).
+    pub tangent_tol: f64,
+    /// `h · max(Re λ(J), 0) ≤ c` while tangents are integrated (`null`: no cap).
+    pub tangent_growth_cap: Option<f64>,
+    /// Start: the fixed point with `v` raised by this fraction.
+    pub perturb: f64,
+
+    /// Stable fixed point: the run from the perturbed start is followed for at least this long
+    /// (s) …
+    pub fixed_point_t: f64,
+    /// … and at most this long, or three times the time linear decay needs to reach
+    /// `fixed_point_tol`, whichever is shorter (s).
+    pub fixed_point_t_max: f64,
+    /// Scaled distance to the fixed point that counts as "back".
+    pub fixed_point_tol: f64,
+
+    /// Stationarity windows: at least this long (s), …
+    pub window_s: f64,
+    /// … at least this many periods of the fixed point's slowest oscillation, …
+    pub window_periods: f64,
+    /// … and at least this many section crossings.
+    pub window_crossings: usize,
+    /// Consecutive windows the trend test looks at.
+    pub stationary_windows: usize,
+    /// A drift of a window statistic over the tested windows below this fraction of the
+    /// signal's amplitude passes the trend test whatever its significance.
+    pub drift_rel: f64,
+    /// Longest transient (s): after it the measurement starts even if not stationary (and
+    /// the point is then at best `undecided`).
+    pub t_transient_max: f64,
+
+    /// Scaled distance under which two section points are the same.
+    pub section_tol: f64,
+    /// Longest period (in crossings) still called `periodic`.
+    pub max_period: usize,
+    /// Longest period (in crossings) looked for; longer cycles are `long_periodic` by exponents.
+    pub max_long_period: usize,
+    /// Largest Floquet error `|μ_trivial − 1|` with which a cycle is accepted.
+    pub floquet_error_max: f64,
+
+    /// Non-trivial Lyapunov exponents computed (the zero is exact, on top of these).
+    pub k: usize,
+    /// Tangent transient before exponents are counted (s).
+    pub tangent_transient: f64,
+    /// Block length for the standard errors (s).
+    pub block_s: f64,
+    /// Batches of blocks for the standard errors (batch means).
+    pub n_batches: usize,
+    /// First and last decision horizon (s of measured time); the horizons in between double.
+    pub lyap_min_s: f64,
+    pub lyap_max_s: f64,
+    /// Two-sided false-call probability of the whole sequential test, shared out over the
+    /// horizons (Bonferroni).
+    pub alpha: f64,
+    /// Exponents within this of 0 (1/s) count as zero.
+    pub zero_tol: f64,
+    /// A positive exponent below this (1/s) is marginal chaos; above, chaos.
+    pub marginal_max: f64,
+    /// Largest flow-direction defect rate (1/s) with which exponents decide a class: a bias
+    /// of this size in an exponent would move the zero/positive boundary at `zero_tol` by a
+    /// fifth. Above it the measurement is repeated with every tolerance divided by
+    /// `recheck_factor`, at most `max_escalations` times.
+    pub defect_max: f64,
+    pub max_escalations: usize,
+    /// Restarts of the measurement allowed when the attractor changes.
+    pub max_restarts: usize,
+
+    /// 0–1 test on the section series: shortest series it decides on, and the series cap.
+    pub zero_one_min_points: usize,
+    pub zero_one_max_points: usize,
+    /// `K` at or above this is chaotic, at or below `zero_one_regular` regular, when the
+    /// interquartile range over the frequencies is at most `zero_one_iqr_max`.
+    pub zero_one_chaotic: f64,
+    pub zero_one_regular: f64,
+    pub zero_one_iqr_max: f64,
+    /// Power spectrum of F: samples per mean crossing interval and segment length.
+    pub psd_samples_per_crossing: f64,
+    pub psd_segment: usize,
+    /// Broadband fraction below which the spectrum is lines, above which broadband.
+    pub broadband_lines: f64,
+    pub broadband_chaotic: f64,
+
+    /// Non-periodic verdicts are re-checked with every tolerance divided by this (0: no
+    /// re-check).
+    pub recheck_factor: f64,
+    /// Safety net on wall time per point (s).
+    pub wall_budget_s: f64,
+}
+
+impl Default for ClassifierSettings {
+    fn default() -> Self {
+        ClassifierSettings {
+            rtol: 1e-8,
+            atol: 1e-10,
+            tangent_tol: 1e-6,
+            tangent_growth_cap: Some(0.5),
+            perturb: 0.01,
+            fixed_point_t: 50.0,
+            fixed_point_t_max: 2000.0,
+            fixed_point_tol: 1e-6,
+            window_s: 20.0,
+            window_periods: 50.0,
+            window_crossings: 200,
+            stationary_windows: 5,
+            drift_rel: 2e-3,
+            t_transient_max: 2000.0,
+            section_tol: 1e-5,
+            max_period: 8,
+            max_long_period: 200,
+            floquet_error_max: 0.05,
+            k: 2,
+            tangent_transient: 10.0,
+            block_s: 10.0,
+            n_batches: 10,
+            lyap_min_s: 200.0,
+            lyap_max_s: 1600.0,
+            alpha: 2.7e-3,
+            zero_tol: 0.01,
+            marginal_max: 0.1,
+            defect_max: 2e-3,
+            max_escalations: 1,
+            max_restarts: 3,
+            zero_one_min_points: 2000,
+            zero_one_max_points: 50_000,
+            zero_one_chaotic: 0.75,
+            zero_one_regular: 0.25,
+            zero_one_iqr_max: 0.25,
+            psd_samples_per_crossing: 16.0,
+            psd_segment: 4096,
+            broadband_lines: 1e-3,
+            broadband_chaotic: 0.02,
+            recheck_factor: 10.0,
+            wall_budget_s: 3600.0,
+        }
+    }
+}
+
+impl ClassifierSettings {
+    pub(crate) fn solver_config(&self) -> Config {
+        Config::default()
+            .with_rtol(self.rtol)
+            .with_atol(self.atol)
+            .with_tangent_tol(self.tangent_tol, self.tangent_tol)
+            .with_tangent_growth_cap(self.tangent_growth_cap)
+    }
+
+    /// The decision horizons: `lyap_min_s`, doubling, up to and including `lyap_max_s`.
+    pub fn horizons(&self) -> Vec<f64> {
+        let mut h = vec![];
+        let mut t = self.lyap_min_s;
+        while t < self.lyap_max_s * (1.0 - 1e-9) {
+            h.push(t);
+            t *= 2.0;
+        }
+        h.push(self.lyap_max_s);
+        h
+    }
+
+    /// The same settings with every tolerance divided by `recheck_factor`.
+    pub(crate) fn tightened(&self) -> ClassifierSettings {
+        let f = self.recheck_factor;
+        ClassifierSettings {
+            rtol: self.rtol / f,
+            atol: self.atol / f,
+            tangent_tol: self.tangent_tol / f,
+            ..self.clone()
+        }
+    }
+
+    /// A one-line description of the first field out of range, if any.
+    pub fn invalid(&self) -> Option<String> {
+        let pos = |x: f64| x.is_finite() && x > 0.0;
+        let checks: [(&str, bool); 12] = [
+            ("rtol", pos(self.rtol)),
+            ("atol", pos(self.atol)),
+            ("tangent_tol", pos(self.tangent_tol)),
+            ("window_s", pos(self.window_s)),
+            ("block_s", pos(self.block_s)),
+            ("lyap_min_s", pos(self.lyap_min_s)),
+            (
+                "lyap_max_s",
+                self.lyap_max_s >= self.lyap_min_s && self.lyap_max_s.is_finite(),
+            ),
+            ("alpha", self.alpha > 0.0 && self.alpha < 1.0),
+            ("stationary_windows", self.stationary_windows >= 3),
+            ("n_batches", self.n_batches >= 2),
+            ("k", self.k >= 1 && self.k <= 3),
+            (
+                "recheck_factor",
+                self.recheck_factor == 0.0 || self.recheck_factor > 1.0,
+            ),
+        ];
+        checks
+            .iter()
+            .find(|c| !c.1)
+            .map(|c| format!("classifier setting `{}` is out of range", c.0))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn horizons_double_up_to_the_last() {
+        let s = ClassifierSettings::default();
+        assert_eq!(s.horizons(), vec![200.0, 400.0, 800.0, 1600.0]);
+        let s = ClassifierSettings {
+            lyap_min_s: 150.0,
+            lyap_max_s: 500.0,
+            ..s
+        };
+        assert_eq!(s.horizons(), vec![150.0, 300.0, 500.0]);
+        let s = ClassifierSettings {
+            lyap_max_s: 150.0,
+            ..s
+        };
+        assert_eq!(s.horizons(), vec![150.0]);
+        assert!(s.invalid().is_none());
+        assert!(ClassifierSettings { k: 4, ..s }
+            .invalid()
+            .unwrap()
+            .contains("`k`"));
+    }
+}

@@ -1,0 +1,157 @@
+//! The decision rules: pure functions of the measured numbers, so they can be tested alone.
+//!
+//! Exponents (the non-trivial ones, descending, `λa ≥ λb`, with confidence half-widths
+//! `δa, δb`; the flow's zero is exact and not among them):
+//! - `chaotic`: `λa − δa ≥ marginal_max`;
+//! - `marginally_chaotic`: `λa − δa > zero_tol` and `λa + δa < marginal_max`;
+//! - `quasi_periodic`: `|λa| + δa < zero_tol` (a second zero: a torus);
+//! - `long_periodic` (a cycle whose period the section did not resolve): `λa + δa < −zero_tol`;
+//! - otherwise none yet.
+//!
+//! Second indicators: the 0–1 test's `K` says chaotic at `K ≥ zero_one_chaotic`, regular at
+//! `K ≤ zero_one_regular`, each only with an interquartile range over the frequencies of at
+//! most `zero_one_iqr_max` and at least `zero_one_min_points` section points; the spectrum of
+//! `F` says chaotic above `broadband_chaotic`, regular below `broadband_lines`. A class from
+//! the exponents that an indicator contradicts is not given (the point is `undecided`).
+
+use peel_lyapunov::psd::SpectrumSummary;
+use peel_lyapunov::zero_one::ZeroOne;
+
+use super::evidence::Indication;
+use crate::{Class, ClassifierSettings};
+
+/// The class the exponents decide, if any (module docs).
+pub fn exponents_class(ex: &[f64], bounds: &[f64], s: &ClassifierSettings) -> Option<Class> {
+    let (la, da) = (*ex.first()?, *bounds.first()?);
+    if !da.is_finite() {
+        return None;
+    }
+    if la - da >= s.marginal_max {
+        Some(Class::Chaotic)
+    } else if la - da > s.zero_tol && la + da < s.marginal_max {
+        Some(Class::MarginallyChaotic)
+    } else if la.abs() + da < s.zero_tol {
+        Some(Class::QuasiPeriodic)
+    } else if la + da < -s.zero_tol {
+        Some(Class::LongPeriodic)
+    } else {
+        None
+    }
+}
+
+/// What the 0–1 test indicates.
+pub fn zero_one_indication(z: &ZeroOne, s: &ClassifierSettings) -> Indication {
+    if z.n < s.zero_one_min_points || z.k_iqr > s.zero_one_iqr_max {
+        Indication::Inconclusive
+    } else if z.k >= s.zero_one_chaotic {
+        Indication::Chaotic
+    } else if z.k <= s.zero_one_regular {
+        Indication::Regular
+    } else {
+        Indication::Inconclusive
+    }
+}
+
+/// What the spectrum of `F` indicates.
+pub fn spectrum_indication(p: &SpectrumSummary, s: &ClassifierSettings) -> Indication {
+    if p.broadband_fraction > s.broadband_chaotic {
+        Indication::Chaotic
+    } else if p.broadband_fraction < s.broadband_lines {
+        Indication::Regular
+    } else {
+        Indication::Inconclusive
+    }
+}
+
+/// Whether the indications contradict a class from the exponents; the contradicting
+/// indicators' names if so.
+pub fn contradictions(
+    class: Class,
+    indications: &[(&'static str, Indication)],
+) -> Vec<&'static str> {
+    let chaos = matches!(class, Class::Chaotic | Class::MarginallyChaotic);
+    let regular = matches!(
+        class,
+        Class::QuasiPeriodic | Class::LongPeriodic | Class::Periodic
+    );
+    indications
+        .iter()
+        .filter(|(_, i)| {
+            (chaos && *i == Indication::Regular) || (regular && *i == Indication::Chaotic)
+        })
+        .map(|(n, _)| *n)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exponent_rules() {
+        let s = ClassifierSettings::default();
+        let c = |a: f64, d: f64| exponents_class(&[a, -5.0], &[d, 0.1], &s);
+        assert_eq!(c(4.4, 0.3), Some(Class::Chaotic));
+        assert_eq!(c(0.15, 0.04), Some(Class::Chaotic));
+        assert_eq!(c(0.05, 0.02), Some(Class::MarginallyChaotic));
+        assert_eq!(c(0.05, 0.05), None);
+        assert_eq!(c(0.002, 0.005), Some(Class::QuasiPeriodic));
+        assert_eq!(c(-6.9, 0.2), Some(Class::LongPeriodic));
+        assert_eq!(c(-0.005, 0.01), None);
+        assert_eq!(c(0.3, f64::NAN), None);
+        assert_eq!(exponents_class(&[], &[], &s), None);
+    }
+
+    #[test]
+    fn indicators_and_their_contradictions() {
+        let s = ClassifierSettings::default();
+        let z = |k: f64, iqr: f64, n: usize| ZeroOne {
+            k,
+            k_iqr: iqr,
+            n,
+            n_c: 100,
+        };
+        assert_eq!(
+            zero_one_indication(&z(0.99, 0.01, 5000), &s),
+            Indication::Chaotic
+        );
+        assert_eq!(
+            zero_one_indication(&z(0.01, 0.05, 50000), &s),
+            Indication::Regular
+        );
+        assert_eq!(
+            zero_one_indication(&z(0.13, 0.83, 5000), &s),
+            Indication::Inconclusive
+        );
+        assert_eq!(
+            zero_one_indication(&z(0.99, 0.01, 500), &s),
+            Indication::Inconclusive
+        );
+        let p = |b: f64| SpectrumSummary {
+            broadband_fraction: b,
+            segments: 10,
+            segment_len: 4096,
+            peak_frequency: 0.01,
+        };
+        assert_eq!(spectrum_indication(&p(0.09), &s), Indication::Chaotic);
+        assert_eq!(spectrum_indication(&p(1e-5), &s), Indication::Regular);
+        assert_eq!(spectrum_indication(&p(0.005), &s), Indication::Inconclusive);
+        let ind = [
+            ("zero_one", Indication::Regular),
+            ("spectrum", Indication::Inconclusive),
+        ];
+        assert_eq!(
+            contradictions(Class::MarginallyChaotic, &ind),
+            vec!["zero_one"]
+        );
+        assert!(contradictions(Class::QuasiPeriodic, &ind).is_empty());
+        let ind = [
+            ("zero_one", Indication::Chaotic),
+            ("spectrum", Indication::Chaotic),
+        ];
+        assert_eq!(
+            contradictions(Class::LongPeriodic, &ind),
+            vec!["zero_one", "spectrum"]
+        );
+    }
+}
