@@ -107,10 +107,13 @@ fn norm<const N: usize>(x: &[f64; N]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
+/// A multiplier `(re, im)` and `|cos|` of its eigenvector with the flow direction.
+type Aligned = ((f64, f64), f64);
+
 /// Eigenvalues (descending modulus) and, for each, `|cos|` of its eigenvector with `f0`.
 fn eigen_with_alignment<const N: usize>(
     mono: &Monodromy<N>,
-) -> Result<Vec<((f64, f64), f64)>, LyapunovError> {
+) -> Result<Vec<Aligned>, LyapunovError> {
     let m = faer::Mat::<f64>::from_fn(N, N, |i, j| mono.m[i][j]);
     let e = m.eigen().map_err(|e| LyapunovError::InvalidSettings {
         field: "monodromy",
@@ -118,7 +121,7 @@ fn eigen_with_alignment<const N: usize>(
     })?;
     let (s, u) = (e.S(), e.U());
     let nf = norm(&mono.f0);
-    let mut out: Vec<((f64, f64), f64)> = (0..N)
+    let mut out: Vec<Aligned> = (0..N)
         .map(|i| {
             let (mut dot_re, mut dot_im, mut nv) = (0.0, 0.0, 0.0);
             for k in 0..N {

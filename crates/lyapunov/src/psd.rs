@@ -11,8 +11,11 @@
 //!
 //! A periodic or quasi-periodic signal has a line spectrum: with the Hann window each line
 //! spreads over about four bins, so a few percent of the bins hold nearly all the power and
-//! `B → 0` as the segments grow. A chaotic signal has a continuous part that spreads its power
-//! over all bins, and `B` stays of order one.
+//! `B` is small (how small depends on how many harmonics carry power: a stick-slip cycle's
+//! sharp slips have dozens). A chaotic signal has a continuous part that spreads its power
+//! over all bins, and `B` stays of order 0.1 or more. Measured with `q = 0.02` and segments of
+//! 4096 samples, ~16 per slip: the tape's cycles 1e-5 (one slip per period) to 6e-3 (four),
+//! its chaotic point (1e-2, 0.1, 1) 0.085–0.2, Lorenz 0.7 (`tests/indicators.rs`).
 
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
@@ -123,7 +126,7 @@ impl Welch {
         }
         let mut p: Vec<(usize, f64)> = self.power.iter().copied().enumerate().skip(1).collect();
         let total: f64 = p.iter().map(|x| x.1).sum();
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return None;
         }
         p.sort_by(|a, b| b.1.total_cmp(&a.1));

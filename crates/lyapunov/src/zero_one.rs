@@ -46,7 +46,7 @@ pub fn zero_one_test(phi: &[f64], n_c: usize) -> Option<ZeroOne> {
     }
     let mean = phi.iter().sum::<f64>() / n as f64;
     let var = phi.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
-    if !(var > 1e-300 * (1.0 + mean * mean)) || !var.is_finite() {
+    if !var.is_finite() || var <= 1e-300 * (1.0 + mean * mean) {
         return None;
     }
     let n_cut = n / 10;

@@ -345,11 +345,11 @@ mod tests {
             state ^= state << 17;
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
-        for case in 0..200 {
+        for case in 0..200i32 {
             let mut a = [[0.0; 6]; 6];
             // Entries spanning decades by row and column, as in a Jacobian with mixed units.
             let scale: Vec<f64> = (0..6)
-                .map(|i| 10f64.powi(((i * 7 + case) % 7) as i32 - 3))
+                .map(|i: i32| 10f64.powi((i * 7 + case) % 7 - 3))
                 .collect();
             for i in 0..6 {
                 for j in 0..6 {

@@ -1,40 +1,188 @@
-//! The classifier on points whose class is known from the paper or from linear stability.
-//! Release-mode speed needed: `cargo test --profile ci`.
+//! The classifier on points whose class is known from the paper or from linear stability, with
+//! the evidence a verdict must carry. Release-mode speed needed: `cargo test --profile ci`.
+//! The full runs at (1e-2, 1e-4, 4) are `#[ignore]`d (`just test-long`).
 
 use peel_model::Params;
-use peel_sweep::{classify, Class, ClassifierSettings};
+use peel_sweep::{classify, Class, ClassifierSettings, ExponentKind, PointResult};
 
-fn run(i: f64, m: f64, v: f64) -> peel_sweep::PointResult {
-    let r = classify(
-        &Params::new(i, m, v).unwrap(),
-        &ClassifierSettings::default(),
-    );
+fn run_with(i: f64, m: f64, v: f64, s: &ClassifierSettings) -> PointResult {
+    let r = classify(&Params::new(i, m, v).unwrap(), s);
     eprintln!("{}", serde_json::to_string(&r.without_timing()).unwrap());
+    for l in &r.evidence.chain {
+        eprintln!("  {l}");
+    }
     r
+}
+
+fn run(i: f64, m: f64, v: f64) -> PointResult {
+    run_with(i, m, v, &ClassifierSettings::default())
 }
 
 /// Linear stability: V = 0.3 is below the Hopf window (0.579, 4.982), so steady peeling is
 /// the attractor; the exponents are the real parts of the Jacobian's eigenvalues.
 #[test]
-fn stable_velocity_is_a_fixed_point() {
+fn stable_velocity_is_a_fixed_point_with_eigenvalue_exponents() {
     let r = run(1e-2, 0.1, 0.3);
     assert_eq!(r.class, Class::FixedPoint, "{r:?}");
     assert!(r.exponents.iter().all(|&l| l < 0.0));
+    assert!(r
+        .exponent_kinds
+        .iter()
+        .all(|&k| k == ExponentKind::Eigenvalue));
+    assert!(r.evidence.stability.as_ref().unwrap().returned);
 }
 
-/// Paper, Fig. 4(b),(d): (1e-2, 0.1, 4) is a simple limit cycle.
+/// Just outside the unstable window (V = 0.56, max Re λ ≈ −0.17 1/s) the focus decays slowly:
+/// the stage follows the decay against the eigenvalues instead of giving up after a fixed
+/// 50 s, and still finds the fixed point.
 #[test]
-fn paper_periodic_point() {
+fn slowly_decaying_focus_is_followed_to_the_fixed_point() {
+    let st = peel_model::TapeModel::new(Params::new(1e-2, 0.1, 0.56).unwrap())
+        .unwrap()
+        .stability()
+        .unwrap();
+    assert!(
+        st.stable && st.max_real_part() > -0.5,
+        "{:?}",
+        st.eigenvalues
+    );
+    let r = run(1e-2, 0.1, 0.56);
+    assert_eq!(r.class, Class::FixedPoint, "{r:?}");
+    let ev = r.evidence.stability.unwrap();
+    assert!(ev.t_allowed > 50.0, "{ev:?}");
+    let rate = ev.envelope_rate.expect("an envelope rate");
+    assert!(
+        (rate / st.max_real_part() - 1.0).abs() < 0.25,
+        "rate {rate} vs {}",
+        st.max_real_part()
+    );
+}
+
+/// Paper, Fig. 4(b),(d): (1e-2, 0.1, 4) is a simple limit cycle. A periodic verdict carries a
+/// trivial multiplier at 1 (here to 1e-6), every other multiplier below 1 − error, Abel's
+/// identity, and an amplitude that is not drifting (the transient's trend test passed).
+#[test]
+fn paper_periodic_point_has_a_trivial_multiplier_at_one() {
     let r = run(1e-2, 0.1, 4.0);
     assert_eq!(r.class, Class::Periodic, "{r:?}");
-    assert!(r.period.unwrap() > 0.0);
-    assert!(r.exponents[0].abs() < 1e-3, "{:?}", r.exponents);
+    let p = r.evidence.period.as_ref().unwrap();
+    assert!(
+        p.accepted && p.floquet_error < 1e-6 && p.trivial_alignment > 0.999,
+        "{p:?}"
+    );
+    assert!(p.max_nontrivial_modulus < 1.0 - p.floquet_error);
+    assert!(p.liouville.consistent);
+    assert!(r.evidence.transient.as_ref().unwrap().stationary);
+    assert_eq!(r.exponents[0], 0.0);
+    assert_eq!(r.exponent_kinds[0], ExponentKind::ExactZero);
+    // The fastest multiplier (exponent ≈ −165 1/s over T = 0.03 s, |μ| ≈ 7e-3) is resolved
+    // at the tangent tolerance 1e-6.
+    assert!(p.resolved.iter().all(|&x| x), "{p:?}");
 }
 
-/// Paper, Fig. 3(b),(e): (1e-2, 0.1, 1) is chaotic with λ1 ≈ 4.4 1/s.
+/// A cycle whose fastest multiplier lies below the monodromy's resolution reports that
+/// exponent as an upper bound, and Abel's identity gives its value.
 #[test]
-fn paper_chaotic_point() {
+fn unresolved_floquet_exponents_are_bounds() {
+    let r = run(1e-2, 1e-2, 1.0);
+    assert_eq!(r.class, Class::Periodic, "{r:?}");
+    let p = r.evidence.period.as_ref().unwrap();
+    let k = r
+        .exponent_kinds
+        .iter()
+        .position(|&k| k == ExponentKind::UpperBound);
+    let k = k.expect("an unresolved multiplier");
+    assert!(!p.resolved[k]);
+    let rest = p
+        .liouville
+        .unresolved_sum
+        .expect("Liouville gives the unresolved sum");
+    assert!(
+        rest <= r.exponents[k] + 1e-9,
+        "{rest} above the bound {}",
+        r.exponents[k]
+    );
+    assert!(p.liouville.consistent);
+}
+
+/// Paper, Fig. 3(b),(e): (1e-2, 0.1, 1) is chaotic with λ1 ≈ 4.4 1/s; the zero is exact, the
+/// 0–1 test and the spectrum agree, the tangent map's defect is at the tolerance's level and
+/// the re-check at rtol/10 gives the same class.
+#[test]
+fn paper_chaotic_point_with_its_evidence() {
     let r = run(1e-2, 0.1, 1.0);
     assert_eq!(r.class, Class::Chaotic, "{r:?}");
     assert!((r.exponents[0] - 4.4).abs() < 0.5, "{:?}", r.exponents);
+    let z = r
+        .exponent_kinds
+        .iter()
+        .position(|&k| k == ExponentKind::ExactZero)
+        .unwrap();
+    assert_eq!(r.exponents[z], 0.0);
+    let ev = &r.evidence;
+    assert!(
+        ev.zero_one.as_ref().unwrap().value.k > 0.9,
+        "{:?}",
+        ev.zero_one
+    );
+    assert!(ev.spectrum.as_ref().unwrap().value.broadband_fraction > 0.03);
+    assert!(ev.recheck.as_ref().unwrap().agrees);
+    let d = r.flow_tangent_defect.unwrap();
+    assert!(d.rate.abs() < 1e-4 && d.max_relative < 1e-4, "{d:?}");
+    let e = ev.exponents.as_ref().unwrap();
+    assert!(
+        e.z > 4.0,
+        "Bonferroni over {} looks with {} batches: z = {}",
+        e.looks_planned,
+        e.n_batches,
+        e.z
+    );
+}
+
+/// Settings out of range are a recorded failure, not a panic.
+#[test]
+fn bad_settings_fail_with_their_name() {
+    let s = ClassifierSettings {
+        n_batches: 1,
+        ..ClassifierSettings::default()
+    };
+    let r = run_with(1e-2, 0.1, 4.0, &s);
+    assert_eq!(r.class, Class::Failed);
+    assert!(r.error.unwrap().message.contains("n_batches"));
+}
+
+/// The paper's named point (1e-2, 1e-4, 4), CI's shorter check: the first 150 s spiral out
+/// (the amplitude of α grows by about 6 % per 20 s window), and no five consecutive windows
+/// pass the trend test there. About 20 s of CPU.
+#[test]
+fn slow_spiral_at_the_papers_point_is_not_stationary() {
+    let s = ClassifierSettings {
+        t_transient_max: 150.0,
+        // Stop after the transient: no measurement.
+        lyap_min_s: 1.0,
+        lyap_max_s: 1.0,
+        recheck_factor: 0.0,
+        max_restarts: 0,
+        ..ClassifierSettings::default()
+    };
+    let r = run_with(1e-2, 1e-4, 4.0, &s);
+    let t = r.evidence.transient.as_ref().unwrap();
+    assert!(!t.stationary, "{t:?}");
+    assert!(t.windows >= 6, "{t:?}");
+}
+
+/// The full run (about 2 minutes): the transient lasts past the spiral's end (≥ 250 s) and the
+/// attractor after it is a stable cycle of 34 slips per 0.2343 s (the roll's oscillation with a
+/// burst of slips), its non-trivial exponent −6.9 1/s. See results/paper/REPRODUCTION.md, claim 3.
+#[test]
+#[ignore = "long: about 2 minutes; run by `just test-long`"]
+fn papers_point_1e2_1e4_4_after_its_long_transient() {
+    let r = run(1e-2, 1e-4, 4.0);
+    assert!(r.t_transient >= 250.0, "transient {}", r.t_transient);
+    assert_eq!(r.class, Class::LongPeriodic, "{r:?}");
+    let p = r.evidence.period.as_ref().unwrap();
+    assert_eq!(p.crossings, 34);
+    assert!((p.period - 0.2343).abs() < 5e-4, "{p:?}");
+    let second = r.exponents[1];
+    assert!((second + 6.9).abs() < 0.3, "{:?}", r.exponents);
 }

@@ -207,19 +207,17 @@ pub(super) fn run(
                         break;
                     }
                 }
-                None => {
-                    if windows
-                        .trend_last(s.stationary_windows, s.drift_rel)
-                        .is_some_and(|t| t.stationary)
-                    {
-                        reference = Some(windows.done.len() - s.stationary_windows);
-                        tr.start_measuring()?;
-                        (next_h, last_close) = (0, c.t);
-                        evidence.looks.clear();
-                        section.restart_series();
-                        welch = Welch::new(s.psd_segment);
-                        next_sample = c.t;
-                    }
+                None if windows
+                    .trend_last(s.stationary_windows, s.drift_rel)
+                    .is_some_and(|t| t.stationary) =>
+                {
+                    reference = Some(windows.done.len() - s.stationary_windows);
+                    tr.start_measuring()?;
+                    (next_h, last_close) = (0, c.t);
+                    evidence.looks.clear();
+                    section.restart_series();
+                    welch = Welch::new(s.psd_segment);
+                    next_sample = c.t;
                 }
                 _ => {}
             }

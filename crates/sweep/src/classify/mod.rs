@@ -146,7 +146,10 @@ fn pipeline(ctx: &mut Ctx<'_>, st: &Stability, r: &mut PointResult) -> Result<()
     let y0 = ctx.model.perturbed_start(s.perturb);
     let (t, y) = if st.stable {
         match stability::run(ctx, st, y0)? {
-            stability::Outcome::FixedPoint { t } => return Ok(fixed_point(r, st, t)),
+            stability::Outcome::FixedPoint { t } => {
+                fixed_point(r, st, t);
+                return Ok(());
+            }
             stability::Outcome::Elsewhere { t, y } => (t, y),
         }
     } else {
@@ -159,10 +162,11 @@ fn pipeline(ctx: &mut Ctx<'_>, st: &Stability, r: &mut PointResult) -> Result<()
     let fp = st.fixed_point;
     let (atol, tol) = (s.atol, s.fixed_point_tol);
     let back = move |y: &[f64; 4]| stability::distance(y, &fp, atol) < tol;
-    let watch_fp: Option<&dyn Fn(&[f64; 4]) -> bool> = st.stable.then_some(&back);
+    let watch_fp: Option<transient::AtFixedPoint<'_>> = st.stable.then_some(&back);
     let reached = transient::run(ctx, t, y, slowest_period(st), watch_fp)?;
     if let Some(tf) = reached.at_fixed_point {
-        return Ok(fixed_point(r, st, tf));
+        fixed_point(r, st, tf);
+        return Ok(());
     }
     r.t_transient = reached.t;
     r.section_points = Some(reached.section.count);
@@ -170,7 +174,8 @@ fn pipeline(ctx: &mut Ctx<'_>, st: &Stability, r: &mut PointResult) -> Result<()
         if let Some(p) = reached.section.period(s.max_long_period, s.section_tol) {
             let (class, fl) = periodic::run(ctx, &reached.section, p, reached.t, reached.y)?;
             if let Some(c) = class {
-                return Ok(cycle(r, c, &fl, &reached.section, p, s.section_tol));
+                cycle(r, c, &fl, &reached.section, p, s.section_tol);
+                return Ok(());
             }
             return measure(ctx, &reached, r, false);
         }
@@ -212,7 +217,8 @@ fn measure(
     if let Some((p, t, y)) = m.period {
         let (class, fl) = periodic::run(ctx, &m.section, p, t, y)?;
         if let Some(c) = class {
-            return Ok(cycle(r, c, &fl, &m.section, p, s.section_tol));
+            cycle(r, c, &fl, &m.section, p, s.section_tol);
+            return Ok(());
         }
         // Rejected: measure the exponents without watching for periods.
         return measure(ctx, reached, r, false);

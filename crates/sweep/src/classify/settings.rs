@@ -140,8 +140,8 @@ impl Default for ClassifierSettings {
             zero_one_iqr_max: 0.25,
             psd_samples_per_crossing: 16.0,
             psd_segment: 4096,
-            broadband_lines: 1e-3,
-            broadband_chaotic: 0.02,
+            broadband_lines: 1e-2,
+            broadband_chaotic: 3e-2,
             recheck_factor: 10.0,
             wall_budget_s: 3600.0,
         }

@@ -34,14 +34,17 @@ pub(super) fn window_len(ctx: &Ctx<'_>, t_slow: Option<f64>) -> f64 {
     s.window_s.max(t_slow.map_or(0.0, |t| s.window_periods * t))
 }
 
-/// From `(t0, y0)`; `fixed_point` is the stable fixed point, if it is one, and its distance
-/// function, watched for a late return.
+/// Whether a state is back at the stable fixed point.
+pub(super) type AtFixedPoint<'a> = &'a dyn Fn(&[f64; 4]) -> bool;
+
+/// From `(t0, y0)`; `fixed_point` tells a return to the stable fixed point, if it is one,
+/// watched for a late return.
 pub(super) fn run(
     ctx: &mut Ctx<'_>,
     t0: f64,
     y0: [f64; 4],
     t_slow: Option<f64>,
-    fixed_point: Option<&dyn Fn(&[f64; 4]) -> bool>,
+    fixed_point: Option<AtFixedPoint<'_>>,
 ) -> Result<Reached, ClassifyError> {
     let s = ctx.s;
     let len = window_len(ctx, t_slow);

@@ -135,7 +135,7 @@ mod tests {
         };
         assert_eq!(spectrum_indication(&p(0.09), &s), Indication::Chaotic);
         assert_eq!(spectrum_indication(&p(1e-5), &s), Indication::Regular);
-        assert_eq!(spectrum_indication(&p(0.005), &s), Indication::Inconclusive);
+        assert_eq!(spectrum_indication(&p(0.02), &s), Indication::Inconclusive);
         let ind = [
             ("zero_one", Indication::Regular),
             ("spectrum", Indication::Inconclusive),

@@ -258,7 +258,7 @@ pub fn trend(w: &[WindowStats], drift_rel: f64) -> Option<Trend> {
         let drift = b.abs() * span;
         let allowed = (drift_rel * scale).max(t_crit * noise / sxx.sqrt() * span);
         let ratio = drift / allowed;
-        if !(drift <= allowed) {
+        if drift.is_nan() || drift > allowed {
             stationary = false;
         }
         if ratio > worst_ratio || !ratio.is_finite() {
