@@ -45,4 +45,7 @@ pub struct SlurmArgs {
     /// Testing only: the tasks run `peel sweep --fake-classify-ms N`.
     #[arg(long, hide = true, value_name = "N")]
     pub fake_classify_ms: Option<u64>,
+    /// Testing only: the tasks run `peel sweep --fake-circle C`.
+    #[arg(long, hide = true, value_name = "LOG10_I,LOG10_M,RADIUS")]
+    pub fake_circle: Option<String>,
 }

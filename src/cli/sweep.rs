@@ -42,10 +42,19 @@ pub struct SweepArgs {
     /// SLURM_ARRAY_TASK_COUNT when both are set (an --array=0-(N-1) job array).
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
+    /// A refined sweep's shard: classify only level K (0 = the coarse grid); the levels
+    /// before it must be complete in the directory. Default: every level in turn, as far as
+    /// the other shards' results allow.
+    #[arg(long, value_name = "K")]
+    pub level: Option<usize>,
     /// Testing only: replace the classifier by a fake that sleeps N ms per point and
     /// returns a synthetic, deterministic result.
     #[arg(long, hide = true, value_name = "N")]
     pub fake_classify_ms: Option<u64>,
+    /// Testing only: the fake classifier with a known boundary: chaotic inside the circle of
+    /// RADIUS decades around (LOG10_I, LOG10_M), periodic outside (inside the Hopf window).
+    #[arg(long, hide = true, value_name = "LOG10_I,LOG10_M,RADIUS")]
+    pub fake_circle: Option<String>,
 }
 
 #[derive(Debug, Args)]

@@ -2,14 +2,16 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::ExitCode;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use peel_figures::diagram;
 use peel_sweep::shard::{self, MAX_SHARDS};
 use peel_sweep::store::{self, POINTS_FILE, SUMMARY_FILE, SWEEP_FILE};
 use peel_sweep::{SweepDefinition, SweepError};
 
+use super::fake::Fake;
+use super::submit::{refine_submit_text, submit, submit_script_text};
 use crate::cli::{MergeArgs, SlurmArgs};
 use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelStyle};
 
@@ -93,10 +95,15 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
             report.total
         );
         for m in &report.missing {
+            let at = match (m.shard, m.level) {
+                (Some(s), Some(k)) => format!(" (shard {s}, level {k})"),
+                (Some(s), None) => format!(" (shard {s})"),
+                (None, Some(k)) => format!(" (level {k})"),
+                (None, None) => String::new(),
+            };
             eprintln!(
-                "peel merge:   {}{}",
+                "peel merge:   {}{at}",
                 point_label(m.inertia, m.mass, m.velocity, LabelStyle::Exact),
-                m.shard.map(|s| format!(" (shard {s})")).unwrap_or_default()
             );
         }
         for s in &report.absent_shards {
@@ -107,7 +114,25 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
             );
         }
         let rerun = report.shards_to_rerun();
-        if !rerun.is_empty() {
+        let level = report.missing.iter().find_map(|m| m.level);
+        if let (false, Some(k)) = (rerun.is_empty(), level) {
+            let script = dir.join(SLURM_DIR).join("submit.sh");
+            eprintln!(
+                "peel merge: level {k} is incomplete: rerun its shards {} (`peel sweep FILE \
+                 --shard I/N --level {k} --out {}`), then the later levels{}, and merge again",
+                rerun
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                dir.display(),
+                if script.exists() {
+                    format!(" (or all of it: `bash {} {k}`)", script.display())
+                } else {
+                    String::new()
+                }
+            );
+        } else if !rerun.is_empty() {
             let list: Vec<String> = rerun.iter().map(|s| s.to_string()).collect();
             let script = dir.join(SLURM_DIR).join("sweep.sbatch");
             let ids: Vec<String> = rerun.iter().map(|s| s.index.to_string()).collect();
@@ -132,6 +157,9 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
                 }
             );
         }
+    }
+    if let Some(r) = &report.refine {
+        eprintln!("peel merge: {}", super::sweep::refine_note(r, None));
     }
     print!("{}", summary.table());
     Ok(if report.missing.is_empty() {
@@ -210,31 +238,6 @@ fn common_options(a: &SlurmArgs, out: &mut String) {
     }
 }
 
-/// The job id in the output of `sbatch --parsable` (`ID` or `ID;CLUSTER`).
-fn parse_job_id(stdout: &str) -> Option<String> {
-    let id = stdout.trim().split(';').next()?.trim();
-    (!id.is_empty() && id.bytes().all(|b| b.is_ascii_digit())).then(|| id.to_string())
-}
-
-fn sbatch(args: &[&str]) -> Result<String> {
-    let out = Command::new("sbatch")
-        .arg("--parsable")
-        .args(args)
-        .output()
-        .context("cannot run sbatch (is Slurm installed and on PATH?)")?;
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    if !out.status.success() {
-        bail!(
-            "sbatch {} failed ({}): {}",
-            args.join(" "),
-            out.status,
-            String::from_utf8_lossy(&out.stderr).trim()
-        );
-    }
-    parse_job_id(&stdout)
-        .ok_or_else(|| anyhow::anyhow!("sbatch printed no job id: {:?}", stdout.trim()))
-}
-
 pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
     let def = SweepDefinition::from_file(&a.file).map_err(sweep_err)?;
     let n = a.tasks;
@@ -243,7 +246,8 @@ pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
             "--tasks must be between 1 and {MAX_SHARDS}, got {n}"
         )));
     }
-    if n > def.len() {
+    // A refined sweep's later levels have more points than its grid.
+    if n > def.len() && def.refine.is_none() {
         return Err(usage(format!(
             "--tasks {n}: the sweep has only {} points",
             def.len()
@@ -315,35 +319,66 @@ pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
     let merge_script = slurm_dir.join("merge.sbatch");
     let submit_script = slurm_dir.join("submit.sh");
     let q = |p: &Path| sh_quote(&p.to_string_lossy());
-    let fake = a
-        .fake_classify_ms
-        .map(|ms| format!(" --fake-classify-ms {ms}"))
+    let fake = Fake::of_flags(a.fake_classify_ms, a.fake_circle.as_deref())?
+        .map(|f| f.flags())
         .unwrap_or_default();
     let last = n - 1;
+    // A refined sweep runs one array per level, each after the one before has succeeded:
+    // the script takes the level as its argument.
+    let levels = def.refine.as_ref().map(|r| r.levels);
+    let level_arg = match levels {
+        Some(_) => " --level \"${1:?usage: sbatch sweep.sbatch LEVEL}\"",
+        None => "",
+    };
 
     let mut s = String::new();
     let _ = writeln!(s, "#!/bin/bash");
-    let _ = writeln!(
-        s,
-        "# Generated by `peel slurm` (peel {}): sweep {:?} ({} points, fingerprint {}) as an\n\
-         # array of {n} tasks; task I runs shard I/{n} (0-based) into {out_s}.\n\
-         # Submit the array and the merge with `bash {}`, or by hand:\n\
-         #   jid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jid {}\n\
-         # Rerun task I after a failure: sbatch --array=I {}; then peel merge {}",
-        env!("CARGO_PKG_VERSION"),
-        def.name,
-        def.len(),
-        def.fingerprint(),
-        q(&submit_script),
-        q(&sweep_script),
-        q(&merge_script),
-        q(&sweep_script),
-        sh_quote(&out_s),
-    );
+    match levels {
+        None => {
+            let _ = writeln!(
+                s,
+                "# Generated by `peel slurm` (peel {}): sweep {:?} ({} points, fingerprint {}) as an\n\
+                 # array of {n} tasks; task I runs shard I/{n} (0-based) into {out_s}.\n\
+                 # Submit the array and the merge with `bash {}`, or by hand:\n\
+                 #   jid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jid {}\n\
+                 # Rerun task I after a failure: sbatch --array=I {}; then peel merge {}",
+                env!("CARGO_PKG_VERSION"),
+                def.name,
+                def.len(),
+                def.fingerprint(),
+                q(&submit_script),
+                q(&sweep_script),
+                q(&merge_script),
+                q(&sweep_script),
+                sh_quote(&out_s),
+            );
+        }
+        Some(l) => {
+            let _ = writeln!(
+                s,
+                "# Generated by `peel slurm` (peel {}): refined sweep {:?} ({} coarse points, levels\n\
+                 # 0 to {l}, fingerprint {}), one array of {n} tasks per level: `sbatch {} K` runs\n\
+                 # level K, task I its shard I/{n} (0-based), into {out_s}. Submit every level and the\n\
+                 # merge with `bash {}` (`bash {} K` from level K on). Rerun task I of level K\n\
+                 # after a failure: sbatch --array=I {} K; then the later levels and the merge.",
+                env!("CARGO_PKG_VERSION"),
+                def.name,
+                def.len(),
+                def.fingerprint(),
+                q(&sweep_script),
+                q(&submit_script),
+                q(&submit_script),
+                q(&sweep_script),
+            );
+        }
+    }
     let _ = writeln!(s, "#SBATCH --job-name={job_name}");
     let _ = writeln!(s, "#SBATCH --array=0-{last}");
     let _ = writeln!(s, "#SBATCH --ntasks=1");
     let _ = writeln!(s, "#SBATCH --cpus-per-task={}", a.cpus_per_task);
+    if levels.is_some() {
+        let _ = writeln!(s, "#SBATCH --kill-on-invalid-dep=yes");
+    }
     let _ = writeln!(s, "#SBATCH --chdir={cwd_s}");
     let _ = writeln!(s, "#SBATCH --output={logs}/sweep-%A_%a.out");
     let _ = writeln!(s, "#SBATCH --error={logs}/sweep-%A_%a.err");
@@ -352,7 +387,7 @@ pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
     let _ = writeln!(
         s,
         "exec {} sweep {} --out {} --quiet --threads \"${{SLURM_CPUS_PER_TASK:-{}}}\" \
-         --shard \"${{SLURM_ARRAY_TASK_ID}}/{n}\"{fake}",
+         --shard \"${{SLURM_ARRAY_TASK_ID}}/{n}\"{level_arg}{fake}",
         sh_quote(&exe_s),
         sh_quote(&def_s),
         sh_quote(&out_s),
@@ -377,20 +412,10 @@ pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
     let _ = writeln!(m, "set -euo pipefail");
     let _ = writeln!(m, "exec {} merge {}", sh_quote(&exe_s), sh_quote(&out_s));
 
-    let sub = format!(
-        "#!/bin/bash\n\
-         # Generated by `peel slurm`: submits the array of {n} tasks, then the merge as a job\n\
-         # that runs when every task has succeeded.\n\
-         set -euo pipefail\n\
-         array=$(sbatch --parsable {sweep})\n\
-         array=${{array%%;*}}\n\
-         merge=$(sbatch --parsable --dependency=afterok:\"$array\" {merge})\n\
-         merge=${{merge%%;*}}\n\
-         echo \"array job: $array\"\n\
-         echo \"merge job: $merge\"\n",
-        sweep = q(&sweep_script),
-        merge = q(&merge_script),
-    );
+    let sub = match levels {
+        None => submit_script_text(n, &q(&sweep_script), &q(&merge_script)),
+        Some(l) => refine_submit_text(n, l, &q(&sweep_script), &q(&merge_script)),
+    };
     for (path, text) in [
         (&sweep_script, &s),
         (&merge_script, &m),
@@ -424,20 +449,7 @@ pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
     }
     let sweep_s = sweep_script.to_string_lossy().into_owned();
     let merge_s = merge_script.to_string_lossy().into_owned();
-    let array = sbatch(&[&sweep_s])?;
-    println!("array job: {array}");
-    let dep = format!("--dependency=afterok:{array}");
-    let merge_job = sbatch(&[&dep, &merge_s]).with_context(|| {
-        format!(
-            "the array job {array} is submitted, but not the merge: submit it with \
-             `sbatch {dep} {merge_s}`"
-        )
-    })?;
-    println!("merge job: {merge_job}");
-    eprintln!(
-        "peel slurm: submitted array job {array} (tasks 0-{last}) and merge job {merge_job} \
-         (after all tasks succeed); watch with `squeue -j {array},{merge_job}`"
-    );
+    submit(levels, last, &sweep_s, &merge_s)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -464,13 +476,5 @@ mod tests {
         assert!(sbatch_safe("x", "/a b").is_err());
         assert!(sbatch_safe("x", "/a%b").is_err());
         assert!(sbatch_safe("x", "1-00:00:00").is_ok());
-    }
-
-    #[test]
-    fn job_ids() {
-        assert_eq!(parse_job_id("123\n").as_deref(), Some("123"));
-        assert_eq!(parse_job_id("123;cluster\n").as_deref(), Some("123"));
-        assert_eq!(parse_job_id("Submitted batch job 1"), None);
-        assert_eq!(parse_job_id(""), None);
     }
 }

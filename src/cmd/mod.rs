@@ -1,8 +1,10 @@
 //! The commands, one file per family: validated settings in, library calls, output out.
 
 mod cluster;
+mod fake;
 mod model;
 mod plot;
+mod submit;
 mod sweep;
 mod writer;
 

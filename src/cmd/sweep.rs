@@ -12,14 +12,17 @@ use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use peel_figures::diagram;
 use peel_model::Params;
+use peel_sweep::refine::{RefineSummary, Stop};
 use peel_sweep::runner::{self, RunOptions};
 use peel_sweep::store;
 use peel_sweep::{
-    Class, ClassifierSettings, ClassifyError, PointResult, Progress, SweepDefinition, SweepSummary,
+    Class, ClassifierSettings, ClassifyError, PointResult, Progress, Shard, SweepDefinition,
+    SweepSummary,
 };
 use rayon::prelude::*;
 use serde::Deserialize;
 
+use super::fake::Fake;
 use crate::cli::{classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
 use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelStyle};
 
@@ -27,56 +30,12 @@ use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelS
 const QUICK_SWEEP: &str = include_str!("../../sweeps/quick.json");
 const QUICK_SWEEP_NAME: &str = "sweeps/quick.json (built in)";
 
-/// The test-only classifier behind the hidden `--fake-classify-ms N`: sleeps N ms, then
-/// returns a synthetic result that depends only on the point (fixed point outside the
-/// unstable window of V, else one of the four oscillating classes by position in the I–m
-/// plane), so that the sweep machinery can be tested without the cost of the real one.
-pub fn fake_classify(p: &Params, settings: &ClassifierSettings, ms: u64) -> PointResult {
-    std::thread::sleep(Duration::from_millis(ms));
-    static WINDOW: std::sync::OnceLock<(f64, f64)> = std::sync::OnceLock::new();
-    let (lo, hi) = *WINDOW.get_or_init(peel_model::unstable_window);
-    let class = if p.velocity <= lo || p.velocity >= hi {
-        Class::FixedPoint
-    } else {
-        let k = (-(p.inertia.log10() + p.mass.log10()) + p.velocity).round() as i64;
-        [
-            Class::Periodic,
-            Class::LongPeriodic,
-            Class::MarginallyChaotic,
-            Class::Chaotic,
-        ][k.rem_euclid(4) as usize]
-    };
-    PointResult {
-        inertia: p.inertia,
-        mass: p.mass,
-        velocity: p.velocity,
-        class,
-        exponents: vec![0.0, -p.velocity, -1.0 / p.mass],
-        stderr: vec![0.0; 3],
-        period: (class == Class::Periodic).then_some(1.0 / p.velocity),
-        section_points: Some(1),
-        t_transient: 1.0,
-        t_measured: 2.0,
-        liouville_mismatch: None,
-        stats: Default::default(),
-        wall_s: 0.0,
-        settings: settings.clone(),
-        version: env!("CARGO_PKG_VERSION").to_string(),
-        error: Some(
-            ClassifyError::Synthetic {
-                note: format!("fake classifier (--fake-classify-ms {ms})"),
-            }
-            .into(),
-        ),
-    }
-}
-
 fn classify_fn<'a>(
     settings: &'a ClassifierSettings,
-    fake: Option<u64>,
+    fake: Option<Fake>,
 ) -> impl Fn(&Params) -> PointResult + Sync + 'a {
     move |p: &Params| match fake {
-        Some(ms) => fake_classify(p, settings, ms),
+        Some(f) => f.classify(p, settings),
         None => peel_sweep::classify(p, settings),
     }
 }
@@ -156,12 +115,27 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
              the directory"
         )));
     }
+    if let Some(k) = a.level {
+        match (&def.refine, shard) {
+            (None, _) => return Err(usage("--level is for refined sweeps (a `refine` object)")),
+            (_, None) => return Err(usage("--level runs one level of a shard: give --shard I/N")),
+            (Some(r), _) if k > r.levels as usize => {
+                return Err(usage(format!(
+                    "--level {k}: the sweep has levels 0 to {}",
+                    r.levels
+                )))
+            }
+            _ => {}
+        }
+    }
+    let fake = Fake::of_flags(a.fake_classify_ms, a.fake_circle.as_deref())?;
     let out_dir = a.out.clone().unwrap_or_else(|| def.default_output());
     let opts = RunOptions {
         out_dir: out_dir.clone(),
         threads,
         force_new: a.force_new,
         shard: shard.map(|(s, _)| s),
+        level: a.level,
     };
     let total = match shard {
         Some((s, _)) => peel_sweep::shard::shard_points(&def, s).len(),
@@ -212,7 +186,14 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             if p.torn_line_dropped {
                 log("peel sweep: dropped a torn last line of points.jsonl (its point is recomputed)".into());
             }
-            if p.resumed > 0 {
+            if let Some(k) = p.level {
+                log(format!(
+                    "peel sweep: level {k}: {} points to classify ({} of {} planned so far done)",
+                    p.total - p.done,
+                    p.done,
+                    p.total
+                ));
+            } else if p.resumed > 0 {
                 log(format!(
                     "peel sweep: resuming, {} of {} points already done",
                     p.resumed, p.total
@@ -220,6 +201,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             }
             *started.lock().unwrap_or_else(|e| e.into_inner()) = Instant::now();
             if let Some(pb) = &bar {
+                pb.set_length(p.total as u64);
                 pb.set_position(p.done as u64);
                 pb.reset_eta();
                 pb.set_message(p.counts.brief());
@@ -237,7 +219,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
                     .unwrap_or_else(|e| e.into_inner())
                     .elapsed()
                     .as_secs_f64();
-                let computed = p.done - p.resumed;
+                let computed = p.done.saturating_sub(p.resumed);
                 let eta = elapsed / computed.max(1) as f64 * (p.total - p.done) as f64;
                 eprintln!(
                     "peel sweep: [{}/{}] {}: {} ({:.1} s); ETA {}; {}",
@@ -252,12 +234,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             }
         }
     };
-    let result = runner::run_with(
-        &def,
-        &opts,
-        classify_fn(&def.classifier, a.fake_classify_ms),
-        progress,
-    );
+    let result = runner::run_with(&def, &opts, classify_fn(&def.classifier, fake), progress);
     if let Some(pb) = &bar {
         pb.finish_and_clear();
     }
@@ -275,8 +252,14 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             s.count,
             out_dir.display()
         );
+        if let Some(r) = &summary.refine {
+            eprintln!("peel sweep: {}", refine_note(r, Some(s)));
+        }
         print!("{}", summary.table());
         return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(r) = &summary.refine {
+        eprintln!("peel sweep: {}", refine_note(r, None));
     }
     let files = diagram::draw_dir(&out_dir).map_err(fig_err)?;
     eprintln!(
@@ -293,6 +276,38 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
     );
     print!("{}", summary.table());
     Ok(ExitCode::SUCCESS)
+}
+
+/// How far a refined sweep went: points per level against a full grid at the finest
+/// spacing, and why it stopped; for a shard, what to run next.
+pub fn refine_note(r: &RefineSummary, shard: Option<Shard>) -> String {
+    let points: usize = r.points_per_level.iter().sum();
+    let levels = r.points_per_level.len();
+    let per_level: Vec<String> = r.points_per_level.iter().map(usize::to_string).collect();
+    let why = match r.stop {
+        Stop::Pending => match shard {
+            Some(_) => format!(
+                "level {} is still being classified by other shards: run level {} when they are done",
+                levels - 1,
+                levels
+            ),
+            None => format!("level {} is incomplete", levels - 1),
+        },
+        Stop::Finest => format!("reached the finest level, {}", r.levels),
+        Stop::Resolved => format!("level {} splits no cell", levels - 1),
+        Stop::MaxPoints => format!(
+            "level {levels} would add {} points, past max_points",
+            r.refused
+        ),
+    };
+    format!(
+        "refined: {points} points in levels 0..{} ({}), {:.2}% of the {} points of a full grid \
+         at the finest spacing; {why}",
+        levels - 1,
+        per_level.join(" + "),
+        100.0 * r.fraction_of_full_grid,
+        r.full_grid_points
+    )
 }
 
 /// One entry of a known-points file.
@@ -327,7 +342,7 @@ pub fn check(a: CheckArgs) -> Result<ExitCode> {
         .num_threads(threads)
         .stack_size(16 << 20)
         .build()?;
-    let f = classify_fn(&settings, a.fake_classify_ms);
+    let f = classify_fn(&settings, Fake::of_flags(a.fake_classify_ms, None)?);
     let done = Mutex::new(0usize);
     let n = params.len();
     eprintln!(

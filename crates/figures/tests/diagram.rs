@@ -68,6 +68,7 @@ fn diagram_redraws_from_points() {
         threads: 2,
         force_new: false,
         shard: None,
+        level: None,
     };
     run_with(&def, &opts, fake, |_: &Progress<'_>| {}).unwrap();
     // A torn last line is skipped by the reader of the diagram, not an error.

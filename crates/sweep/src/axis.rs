@@ -52,7 +52,7 @@ impl Serialize for Axis {
 }
 
 /// Rounds to 12 significant digits (through the decimal representation, so deterministic).
-fn round12(x: f64) -> f64 {
+pub(crate) fn round12(x: f64) -> f64 {
     format!("{x:.11e}").parse().unwrap_or(x)
 }
 

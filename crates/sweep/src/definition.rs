@@ -23,6 +23,9 @@
 //! [`ClassifierSettings`] (missing fields take their defaults); `output` defaults to
 //! `results/<name>/` (relative to the working directory).
 //!
+//! An optional `refine` object (`{"axes": ["inertia", "mass"], "levels": L, "max_points":
+//! N}`) makes the grid the coarse level of a refined sweep ([`crate::refine`]).
+//!
 //! Unknown fields and bad values are errors that name the field and the file
 //! ([`SweepError::Field`]).
 
@@ -35,6 +38,7 @@ use serde_json::Value;
 use crate::axis::parse_axis;
 pub use crate::axis::{Axis, Range, MAX_AXIS_VALUES};
 use crate::fields::{field_err, no_unknown, object, parse_json, read_text, type_name};
+use crate::refine::{parse_refine, Refine};
 use crate::settings::parse_settings;
 use crate::{ClassifierSettings, SweepError};
 
@@ -65,6 +69,9 @@ pub struct SweepDefinition {
     /// The output directory given in the file, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub output: Option<PathBuf>,
+    /// Refinement of the grid where the classes change; the axes are then its coarse level.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refine: Option<Refine>,
     /// Where the definition was read from (for messages); not part of the definition.
     #[serde(skip)]
     pub origin: PathBuf,
@@ -107,7 +114,12 @@ impl SweepDefinition {
                 format!("expected an object, found {}", type_name(&root)),
             )
         })?;
-        no_unknown(path, "", obj, &["name", "axes", "classifier", "output"])?;
+        no_unknown(
+            path,
+            "",
+            obj,
+            &["name", "axes", "classifier", "output", "refine"],
+        )?;
         let name = match obj.get("name") {
             None => return Err(field_err(path, "name", "missing")),
             Some(Value::String(s)) => s.clone(),
@@ -152,7 +164,7 @@ impl SweepDefinition {
                 ))
             }
         };
-        let def = SweepDefinition {
+        let mut def = SweepDefinition {
             name,
             axes: Axes {
                 inertia,
@@ -161,6 +173,7 @@ impl SweepDefinition {
             },
             classifier,
             output,
+            refine: None,
             origin: path.to_path_buf(),
         };
         let n = def.len();
@@ -171,10 +184,14 @@ impl SweepDefinition {
                 format!("{n} points: at most {MAX_POINTS} allowed"),
             ));
         }
+        if let Some(v) = obj.get("refine").filter(|v| !v.is_null()) {
+            let axes = [&def.axes.inertia, &def.axes.mass];
+            def.refine = Some(parse_refine(path, "refine", v, axes, n)?);
+        }
         Ok(def)
     }
 
-    /// The number of points.
+    /// The number of points (of the coarse grid, for a refined sweep).
     pub fn len(&self) -> usize {
         let n = |a: &Axis| match a {
             Axis::List(v) => v.len(),
@@ -191,7 +208,8 @@ impl SweepDefinition {
     }
 
     /// The points, in a fixed order: V outermost, then I, then m, each ascending. This is
-    /// also the order of the final `points.jsonl`.
+    /// also the order of the final `points.jsonl`. For a refined sweep, the coarse grid:
+    /// the later levels depend on its results ([`crate::refine::Plan`]).
     pub fn points(&self) -> Vec<Params> {
         let (is, ms, vs) = (
             self.axes.inertia.values(),
@@ -217,10 +235,10 @@ impl SweepDefinition {
             .unwrap_or_else(|| Path::new("results").join(&self.name))
     }
 
-    /// The canonical JSON that the fingerprint hashes: the expanded axis values and the full
-    /// classifier settings (defaults filled in), keys sorted, no whitespace. The name and
-    /// output are left out, and so is the way the axes were written (a list and a range
-    /// giving the same values are the same sweep).
+    /// The canonical JSON that the fingerprint hashes: the expanded axis values, the full
+    /// classifier settings (defaults filled in) and the refinement if any, keys sorted, no
+    /// whitespace. The name and output are left out, and so is the way the axes were written
+    /// (a list and a range giving the same values are the same sweep).
     pub fn canonical_json(&self) -> String {
         let axes = serde_json::json!({
             "inertia": self.axes.inertia.values(),
@@ -228,11 +246,13 @@ impl SweepDefinition {
             "velocity": self.axes.velocity.values(),
         });
         let classifier = serde_json::to_value(&self.classifier).unwrap_or(Value::Null);
+        let mut canonical = serde_json::json!({"axes": axes, "classifier": classifier});
+        // Only when present, so that a grid keeps the fingerprint it always had.
+        if let Some(r) = &self.refine {
+            canonical["refine"] = serde_json::to_value(r).unwrap_or(Value::Null);
+        }
         let mut out = String::new();
-        write_canonical(
-            &serde_json::json!({"axes": axes, "classifier": classifier}),
-            &mut out,
-        );
+        write_canonical(&canonical, &mut out);
         out
     }
 

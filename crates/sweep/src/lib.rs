@@ -8,6 +8,9 @@
 //! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
 //!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
 //! - [`summary`]: [`SweepSummary`] (`summary.json`) and [`ClassCounts`].
+//! - [`refine`]: refined sweeps, level by level where the classes change: the lattice of
+//!   points, the [`refine::Plan`] of levels from the results, the split rule
+//!   ([`refine::same_region`]).
 //! - [`shard`]: a deterministic, cost-balanced partition of a sweep into [`Shard`]s (one per
 //!   machine or Slurm array task), and [`merge()`] of their results ([`MergeReport`]).
 //! - [`SweepError`]: what reading, running and writing a sweep can meet;
@@ -31,6 +34,7 @@ mod error;
 mod fields;
 mod lock;
 pub mod merge;
+pub mod refine;
 mod result;
 pub mod runner;
 mod settings;

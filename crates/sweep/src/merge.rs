@@ -24,6 +24,7 @@ use std::time::Instant;
 use peel_model::Params;
 
 use crate::lock::lock_points;
+use crate::refine::{Known, Plan, RefineSummary};
 use crate::shard::{assign, read_shard_file, shard_indices, Shard};
 use crate::store::{
     foreign_record, read_points_checked, read_sweep_file, write_sorted_points, write_summary,
@@ -63,6 +64,8 @@ pub struct Missing {
     pub velocity: f64,
     /// The shard it belongs to (when the shards agree on `N`).
     pub shard: Option<Shard>,
+    /// Its level, for a refined sweep.
+    pub level: Option<usize>,
 }
 
 /// What [`merge()`] found and did.
@@ -89,6 +92,9 @@ pub struct MergeReport {
     pub absent_shards: Vec<Shard>,
     /// The summary written (`None` when nothing was written, i.e. on conflicts).
     pub summary: Option<SweepSummary>,
+    /// For a refined sweep: the levels as far as the results found determine them (the
+    /// missing points are those of the level still pending).
+    pub refine: Option<RefineSummary>,
 }
 
 impl MergeReport {
@@ -120,8 +126,12 @@ pub fn merge(dir: &Path) -> Result<MergeReport, SweepError> {
     let (def, fingerprint) = recorded_definition(dir)?;
     // points.jsonl is read and rewritten: not under a run writing it, nor another merge.
     let _lock = lock_points(dir, POINTS_FILE)?;
-    let all = def.points();
     let inputs = inputs(dir, &fingerprint)?;
+    let plan = match def.refine {
+        Some(_) => Some(plan_of(&def, &inputs)?),
+        None => None,
+    };
+    let all = plan.as_ref().map_or_else(|| def.points(), Plan::all_points);
     let found = collect(&inputs, &all, &dir.join(SWEEP_FILE))?;
     let shard_counts: BTreeSet<usize> =
         inputs.iter().filter_map(|s| s.1).map(|s| s.count).collect();
@@ -132,13 +142,14 @@ pub fn merge(dir: &Path) -> Result<MergeReport, SweepError> {
         name: def.name.clone(),
         fingerprint,
         total: all.len(),
-        missing: missing(&all, &found.results, single_n),
+        missing: missing(&all, &found.results, single_n, plan.as_ref()),
         absent_shards: absent_shards(&indices, single_n),
         sources: found.sources,
         shard_counts,
         duplicates: found.duplicates,
         conflicts: found.conflicts,
         summary: None,
+        refine: plan.as_ref().map(Plan::summary),
     };
     if !report.conflicts.is_empty() {
         return Ok(report);
@@ -151,6 +162,17 @@ pub fn merge(dir: &Path) -> Result<MergeReport, SweepError> {
         .collect();
     report.summary = Some(write_merged(&report, results, start)?);
     Ok(report)
+}
+
+/// The levels of a refined sweep planned from the results of every input.
+fn plan_of(def: &SweepDefinition, inputs: &[(PathBuf, Option<Shard>)]) -> Result<Plan, SweepError> {
+    let mut known = Known::new();
+    for (path, _) in inputs.iter().filter(|(p, _)| p.exists()) {
+        for r in read_points_checked(path)?.0 {
+            known.add(r);
+        }
+    }
+    Ok(Plan::new(def, &known))
 }
 
 /// The definition recorded in `dir/sweep.json`, checked against the fingerprint recorded
@@ -303,13 +325,16 @@ impl Found {
     }
 }
 
-/// The points of `all` not found, each with its shard when the shards agree on `N`.
+/// The points of `all` not found, each with its shard when the shards agree on `N` (and its
+/// level, for a refined sweep's `plan`).
 fn missing(
     all: &[Params],
     found: &[Option<(PointResult, usize)>],
     single_n: Option<usize>,
+    plan: Option<&Plan>,
 ) -> Vec<Missing> {
-    let owner = single_n.map(|n| (assign(all, n), n));
+    let owner = single_n.map(|n| (plan.map_or_else(|| assign(all, n), |p| p.assign(n)), n));
+    let levels = plan.map(Plan::level_of_each);
     all.iter()
         .enumerate()
         .filter(|(i, _)| found[*i].is_none())
@@ -321,6 +346,7 @@ fn missing(
                 index: o[i],
                 count: *n,
             }),
+            level: levels.as_ref().map(|l| l[i]),
         })
         .collect()
 }
@@ -357,6 +383,7 @@ fn write_merged(
         missing: report.missing.len(),
         duplicates: report.duplicates,
     });
+    summary.refine = report.refine.clone();
     summary.wall_s_run = start.elapsed().as_secs_f64();
     summary.out_dir = dir.to_path_buf();
     write_summary(dir, &summary)?;

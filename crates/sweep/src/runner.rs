@@ -6,6 +6,10 @@
 //! done (`store::resume`), `classify_pending` ones and `finish` (the sorted file and the
 //! summary). The files and the resume rules are those of [`crate::store`].
 //!
+//! A refined sweep ([`crate::refine`]) runs level after level: `classify_pending` the
+//! run's points of the pending level, plan again from the results, until the plan is
+//! complete (`run_levels`); a killed run resumes in the level it was in.
+//!
 //! A sharded run ([`RunOptions::shard`], see [`crate::shard`]) classifies only its shard's
 //! points, into `points.<I>.jsonl` (same appending, resume and final sort), records its
 //! partition in `shard.<I>.json`, and writes no `summary.json`: [`crate::merge()`] combines
@@ -32,6 +36,8 @@ use peel_model::Params;
 use rayon::prelude::*;
 
 use crate::lock::{self, WriterLock};
+use crate::refine::lattice::key_of;
+use crate::refine::{self, RefineSummary};
 use crate::shard::{self, expected_cost, Shard};
 use crate::store::{self, PointsAppender};
 use crate::{classify, Class, ClassCounts, ClassifierSettings, ClassifyError, PointResult};
@@ -49,6 +55,9 @@ pub struct RunOptions {
     pub force_new: bool,
     /// Classify only this shard's points, into `points.<I>.jsonl` (no `summary.json`).
     pub shard: Option<Shard>,
+    /// A refined sweep's shard: classify only this level (the earlier ones must be complete
+    /// in the directory), as a job array per level does. Otherwise every level in turn.
+    pub level: Option<usize>,
 }
 
 impl RunOptions {
@@ -58,6 +67,7 @@ impl RunOptions {
             threads: 0,
             force_new: false,
             shard: None,
+            level: None,
         }
     }
 
@@ -82,6 +92,8 @@ pub struct Progress<'a> {
     pub counts: &'a ClassCounts,
     /// The point just finished.
     pub last: Option<&'a PointResult>,
+    /// The level being classified, for a refined sweep (`total` counts the levels so far).
+    pub level: Option<usize>,
     /// Where an existing directory was moved by `force_new` (first call only).
     pub moved_aside: Option<&'a Path>,
     /// Whether a torn last line was cut off `points.jsonl` (first call only).
@@ -120,36 +132,146 @@ where
 {
     let start = Instant::now();
     let prepared = prepare(def, opts)?;
-    let whose = opts
-        .shard
-        .map(|s| format!(" (shard {s})"))
-        .unwrap_or_default();
-    let resumed = store::resume(&prepared.points_path, &prepared.all, &whose)?;
-    let n_resumed = resumed.results.len();
-    let state = State::new(resumed.results, resumed.appender, prepared.all.len());
-    progress(&Progress {
-        moved_aside: prepared.moved_aside.as_deref(),
-        torn_line_dropped: resumed.torn,
-        ..state.progress(None)
-    });
-    let pending = pending_points(&prepared.all, &resumed.done);
-    let (results, threads) = classify_pending(
-        &pending,
-        state,
-        opts.threads,
-        &def.classifier,
-        &classify_fn,
-        &progress,
-    )?;
-    let mut summary = finish(def, opts, &prepared, results)?;
-    summary.computed = pending.len();
-    summary.resumed = n_resumed;
-    summary.threads = threads;
+    let job = Job {
+        def,
+        opts,
+        prepared: &prepared,
+        classify_fn: &classify_fn,
+        progress: &progress,
+    };
+    let (ran, refine) = match def.refine {
+        None => (job.run(&prepared.all, None, None, true)?, None),
+        Some(_) => {
+            let (ran, plan) = job.run_levels()?;
+            (ran, Some(plan))
+        }
+    };
+    let mut summary = finish(def, opts, &prepared, ran.results)?;
+    summary.computed = ran.computed;
+    summary.resumed = ran.resumed;
+    summary.threads = ran.threads;
+    summary.refine = refine;
     summary.wall_s_run = start.elapsed().as_secs_f64();
     if opts.shard.is_none() {
         store::write_summary(&opts.out_dir, &summary)?;
     }
     Ok(summary)
+}
+
+/// What a run needs to classify a batch of points: the definition, the options, the
+/// prepared directory, the classifier and the progress callback.
+struct Job<'a, F, P> {
+    def: &'a SweepDefinition,
+    opts: &'a RunOptions,
+    prepared: &'a Prepared,
+    classify_fn: &'a F,
+    progress: &'a P,
+}
+
+/// What classifying one or more batches did.
+struct Ran {
+    /// Every result of the run's points file.
+    results: Vec<PointResult>,
+    computed: usize,
+    /// Points found finished at the start.
+    resumed: usize,
+    threads: usize,
+}
+
+impl<F, P> Job<'_, F, P>
+where
+    F: Fn(&Params) -> PointResult + Sync,
+    P: Fn(&Progress<'_>) + Sync,
+{
+    /// Resumes the points file against `all` (the records it may hold) and classifies those
+    /// of `only` (all of `all` if `None`) not finished yet. `first`: the first batch of the
+    /// run, whose progress call reports what the start found.
+    fn run(
+        &self,
+        all: &[Params],
+        only: Option<&[Params]>,
+        level: Option<usize>,
+        first: bool,
+    ) -> Result<Ran, SweepError> {
+        let whose = self
+            .opts
+            .shard
+            .map(|s| format!(" (shard {s})"))
+            .unwrap_or_default();
+        let resumed = store::resume(&self.prepared.points_path, all, &whose)?;
+        let n_resumed = resumed.results.len();
+        let mut state = State::new(resumed.results, resumed.appender, all.len());
+        state.level = level;
+        let mut pending = pending_points(all, &resumed.done);
+        if let Some(only) = only {
+            let keep: std::collections::HashSet<_> = only.iter().map(key_of).collect();
+            pending.retain(|p| keep.contains(&key_of(p)));
+        }
+        if first || !pending.is_empty() {
+            (self.progress)(&Progress {
+                moved_aside: self.prepared.moved_aside.as_deref().filter(|_| first),
+                torn_line_dropped: resumed.torn,
+                ..state.progress(None)
+            });
+        }
+        let (results, threads) = classify_pending(
+            &pending,
+            state,
+            self.opts.threads,
+            &self.def.classifier,
+            self.classify_fn,
+            self.progress,
+        )?;
+        Ok(Ran {
+            results,
+            computed: pending.len(),
+            resumed: n_resumed,
+            threads,
+        })
+    }
+
+    /// A refined sweep: plans the levels from the results so far and classifies the run's
+    /// part of the pending one (or of `opts.level`), until there is nothing left for it.
+    fn run_levels(&self) -> Result<(Ran, RefineSummary), SweepError> {
+        let (mut computed, mut resumed, mut threads) = (0, None, 0);
+        let mut last = None;
+        loop {
+            let next = refine::next(
+                self.def,
+                &self.opts.out_dir,
+                &self.prepared.points_path,
+                self.opts.shard,
+                self.opts.level,
+            )?;
+            let (level, points) = next
+                .run
+                .unwrap_or_else(|| (next.plan.levels.len() - 1, Vec::new()));
+            // A level's points are in the points file once classified, so the same batch
+            // planned twice means the file lost them: stop rather than loop.
+            if !points.is_empty() && last == Some((level, points.len())) {
+                return Err(SweepError::Corrupt {
+                    path: self.prepared.points_path.clone(),
+                    line: 0,
+                    message: format!(
+                        "level {level}: {} points classified but not found in the file",
+                        points.len()
+                    ),
+                });
+            }
+            if points.is_empty() {
+                let mut ran = self.run(&next.all, Some(&[]), Some(level), resumed.is_none())?;
+                ran.computed = computed;
+                ran.resumed = resumed.unwrap_or(ran.resumed);
+                ran.threads = ran.threads.max(threads);
+                return Ok((ran, next.plan.summary()));
+            }
+            last = Some((level, points.len()));
+            let ran = self.run(&next.all, Some(&points), Some(level), resumed.is_none())?;
+            resumed.get_or_insert(ran.resumed);
+            computed += ran.computed;
+            threads = threads.max(ran.threads);
+        }
+    }
 }
 
 /// The output directory made ready for a run.
@@ -225,6 +347,7 @@ struct State {
     counts: ClassCounts,
     resumed: usize,
     total: usize,
+    level: Option<usize>,
     /// The first failure to record a result, which stops the run.
     error: Option<SweepError>,
 }
@@ -241,6 +364,7 @@ impl State {
             results,
             counts,
             total,
+            level: None,
             error: None,
         }
     }
@@ -252,6 +376,7 @@ impl State {
             resumed: self.resumed,
             counts: &self.counts,
             last,
+            level: self.level,
             moved_aside: None,
             torn_line_dropped: false,
         }

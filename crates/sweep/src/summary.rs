@@ -12,6 +12,7 @@ use std::path::PathBuf;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
+use crate::refine::plan::RefineSummary;
 use crate::{Class, PointResult};
 
 /// Points per class, for every class (zeros included).
@@ -102,6 +103,9 @@ pub struct SweepSummary {
     /// For a summary written by [`crate::merge()`]: what was merged.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub merge: Option<MergeInfo>,
+    /// For a refined sweep: its levels and how far they went.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refine: Option<RefineSummary>,
     #[serde(skip)]
     pub out_dir: PathBuf,
     #[serde(skip)]
@@ -166,6 +170,7 @@ impl SweepSummary {
             wall_s_points: total_wall,
             wall_share,
             merge: None,
+            refine: None,
             out_dir: PathBuf::new(),
             moved_aside: None,
         }

@@ -265,6 +265,7 @@ fn opts(dir: &Path, shard: Option<Shard>) -> RunOptions {
         threads: 1,
         force_new: false,
         shard,
+        level: None,
     }
 }
 

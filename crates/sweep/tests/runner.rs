@@ -76,6 +76,7 @@ fn opts(dir: &Path, threads: usize) -> RunOptions {
         threads,
         force_new: false,
         shard: None,
+        level: None,
     }
 }
 
