@@ -46,6 +46,11 @@ pub struct SlurmArgs {
     #[arg(long, hide = true, value_name = "N")]
     pub fake_classify_ms: Option<u64>,
     /// Testing only: the tasks run `peel sweep --fake-circle C`.
-    #[arg(long, hide = true, value_name = "LOG10_I,LOG10_M,RADIUS")]
+    #[arg(
+        long,
+        hide = true,
+        value_name = "LOG10_I,LOG10_M,RADIUS",
+        allow_hyphen_values = true
+    )]
     pub fake_circle: Option<String>,
 }

@@ -53,7 +53,12 @@ pub struct SweepArgs {
     pub fake_classify_ms: Option<u64>,
     /// Testing only: the fake classifier with a known boundary: chaotic inside the circle of
     /// RADIUS decades around (LOG10_I, LOG10_M), periodic outside (inside the Hopf window).
-    #[arg(long, hide = true, value_name = "LOG10_I,LOG10_M,RADIUS")]
+    #[arg(
+        long,
+        hide = true,
+        value_name = "LOG10_I,LOG10_M,RADIUS",
+        allow_hyphen_values = true
+    )]
     pub fake_circle: Option<String>,
 }
 
