@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use peel_figures::diagram::{DiagramOptions, View};
 use peel_sweep::{ClassifierSettings, Shard};
 
 use super::point::PointArgs;
@@ -82,6 +83,36 @@ pub struct CheckArgs {
 pub struct DiagramArgs {
     /// Results directory (with points.jsonl).
     pub dir: PathBuf,
+    /// symbols: one symbol per point, as in the paper; regions: the cells of the mesh
+    /// filled by class with the boundaries and the points on top. Default: regions for a
+    /// refined sweep, symbols for a grid.
+    #[arg(long, value_enum)]
+    pub view: Option<ViewArg>,
+    /// In the regions view, draw the points as the paper's symbols (in their class's
+    /// colour) rather than dots.
+    #[arg(long)]
+    pub paper_symbols: bool,
+}
+
+/// `--view`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum ViewArg {
+    Symbols,
+    Regions,
+}
+
+impl DiagramArgs {
+    /// The drawing options of the flags.
+    pub fn options(&self) -> DiagramOptions {
+        DiagramOptions {
+            view: match self.view {
+                None => View::Auto,
+                Some(ViewArg::Symbols) => View::Symbols,
+                Some(ViewArg::Regions) => View::Regions,
+            },
+            paper_symbols: self.paper_symbols,
+        }
+    }
 }
 
 /// `--threads`: `None` for all cores (0 to the runner), else at least 1.

@@ -79,14 +79,15 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
         .expect("a merge without conflicts writes a summary");
     let files = diagram::draw_dir(&dir).map_err(fig_err)?;
     eprintln!(
-        "peel merge: {} of {} points in {}; wrote {}, {}, {}, {}",
+        "peel merge: {} of {} points in {}; wrote {}, {}, {}, {}, {}",
         summary.points,
         report.total,
         fmt_duration(summary.wall_s_run),
         dir.join(POINTS_FILE).display(),
         dir.join(SUMMARY_FILE).display(),
         files.svg.display(),
-        files.png.display()
+        files.png.display(),
+        super::sweep::html_path(&files)
     );
     if !report.missing.is_empty() {
         eprintln!(

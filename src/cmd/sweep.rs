@@ -263,7 +263,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
     }
     let files = diagram::draw_dir(&out_dir).map_err(fig_err)?;
     eprintln!(
-        "peel sweep: {} points ({} computed, {} resumed) on {} threads in {}; wrote {}, {}, {}, {}",
+        "peel sweep: {} points ({} computed, {} resumed) on {} threads in {}; wrote {}, {}, {}, {}, {}",
         summary.points,
         summary.computed,
         summary.resumed,
@@ -272,10 +272,27 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         out_dir.join(store::POINTS_FILE).display(),
         out_dir.join(store::SUMMARY_FILE).display(),
         files.svg.display(),
-        files.png.display()
+        files.png.display(),
+        html_path(&files)
     );
     print!("{}", summary.table());
     Ok(ExitCode::SUCCESS)
+}
+
+/// The page of a diagram, for the log line.
+pub fn html_path(files: &diagram::DiagramFiles) -> String {
+    files
+        .html
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_default()
+}
+
+fn view_name(v: diagram::View) -> &'static str {
+    match v {
+        diagram::View::Regions => "regions",
+        _ => "symbols",
+    }
 }
 
 /// How far a refined sweep went: points per level against a full grid at the finest
@@ -407,11 +424,11 @@ pub fn check(a: CheckArgs) -> Result<ExitCode> {
 }
 
 pub fn diagram(a: DiagramArgs) -> Result<ExitCode> {
-    let dir: PathBuf = a.dir;
+    let dir: PathBuf = a.dir.clone();
     if !dir.is_dir() {
         return Err(usage(format!("{}: not a directory", dir.display())));
     }
-    let files = diagram::draw_dir(&dir).map_err(fig_err)?;
+    let files = diagram::draw_dir_with(&dir, &a.options()).map_err(fig_err)?;
     let points = store::read_points(&dir.join(store::POINTS_FILE)).map_err(sweep_err)?;
     let sf = store::read_sweep_file(&dir).ok();
     let name = sf
@@ -429,11 +446,13 @@ pub fn diagram(a: DiagramArgs) -> Result<ExitCode> {
         &points,
     );
     eprintln!(
-        "peel diagram: {} points in {} panels; wrote {} and {}",
+        "peel diagram: {} points in {} panels ({} view); wrote {}, {} and {}",
         files.points,
         files.panels,
+        view_name(files.view),
         files.svg.display(),
-        files.png.display()
+        files.png.display(),
+        html_path(&files)
     );
     print!("{}", summary.table());
     Ok(ExitCode::SUCCESS)

@@ -173,12 +173,19 @@ impl Lattice {
         key_of(&self.params(n))
     }
 
-    /// Where `n` is drawn: `(log10 m, log10 I)`.
-    pub fn log_position(&self, n: &Node) -> (f64, f64) {
-        (
-            self.mass.log10(n.m, self.levels),
-            self.inertia.log10(n.i, self.levels),
-        )
+    /// `log10 I` of the node `i` along I, unrounded.
+    pub fn log10_inertia(&self, i: u64) -> f64 {
+        self.inertia.log10(i, self.levels)
+    }
+
+    /// `log10 m` of the node `m` along m, unrounded.
+    pub fn log10_mass(&self, m: u64) -> f64 {
+        self.mass.log10(m, self.levels)
+    }
+
+    /// The last node along I and along m.
+    pub fn last_node(&self) -> (u64, u64) {
+        (self.inertia.last(self.levels), self.mass.last(self.levels))
     }
 
     /// The coarse points of velocity `v`, in (I, m) order.
