@@ -20,6 +20,11 @@ test-long:
 test-slurm:
     bash tests/slurm/ci.sh
 
+# The browser test of phase-diagram.html (as root the first time: installs Debian's chromium;
+# playwright-core from npm), as CI runs it.
+test-browser:
+    bash tests/browser/ci.sh
+
 # Format and lint as CI expects.
 lint:
     cargo fmt --all -- --check

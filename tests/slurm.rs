@@ -15,6 +15,9 @@
 //!   dependent job; the merged `points.jsonl` must equal a single-machine run point for
 //!   point (`wall_s` aside). Both runs use the fake classifier (`--fake-classify-ms`), and
 //!   then the same again with the real classifier.
+//! - A refined sweep (the fake classifier's circle, two levels) submitted the same way:
+//!   one array per level chained with afterok, then the merge; the merged file must equal
+//!   a single-machine run's.
 //! - One task cancelled mid-run (`scancel JOB_I`): the merge job is cancelled with it
 //!   (afterok), `peel merge` reports the missing points and exits 1, rerunning that task
 //!   (`sbatch --array=I sweep.sbatch`) resumes its shard, and merging again gives the
@@ -318,6 +321,74 @@ fn array_matches_single_machine(
     assert_eq!(counts(out), counts(&reference));
 }
 
+/// A refined sweep of the fake classifier's circle: 3 × 3 coarse points at V = 1, two levels.
+const REFINED: &str = r#"{"name": "circle", "axes": {
+    "inertia": {"log": {"from": 1e-5, "to": 1e-1, "count": 3}},
+    "mass": {"log": {"from": 1e-4, "to": 1, "count": 3}},
+    "velocity": [1]},
+  "refine": {"axes": ["inertia", "mass"], "levels": 2}}"#;
+
+/// The refined sweep submitted by `peel slurm --submit`: one 4-task array per level, each
+/// after the one before (afterok), then the merge; every task and the merge complete, and
+/// the merged file equals the single-machine run's.
+fn refined_arrays_match_single_machine(c: &Cluster, def: &str, out: &Path, single: Single) {
+    let extra = [
+        "--fake-classify-ms",
+        FAKE_MS,
+        "--fake-circle",
+        "-3.1,-1.9,1.35",
+    ];
+    let mut args = vec![
+        "slurm",
+        def,
+        "--tasks",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+        "--time",
+        "10:00",
+        "--submit",
+    ];
+    args.extend_from_slice(&extra);
+    let o = c.run(PEEL, &args);
+    let stdout = text(&o.stdout);
+    assert!(
+        o.status.success(),
+        "peel slurm: {}{stdout}",
+        text(&o.stderr)
+    );
+    let arrays: Vec<String> = (0..=2)
+        .map(|k| field(&stdout, &format!("array job (level {k})")))
+        .collect();
+    let merge = field(&stdout, "merge job");
+    let mut jobs: Vec<&str> = arrays.iter().map(String::as_str).collect();
+    jobs.push(&merge);
+    let waited = c.wait_gone(&jobs);
+    eprintln!("slurm test: refined arrays {arrays:?} and merge {merge} gone after {waited:.1?}");
+    for (k, a) in arrays.iter().enumerate() {
+        let tasks = c.states(a);
+        assert_eq!(tasks.len(), 4, "level {k}: {tasks:?}");
+        assert!(
+            tasks.iter().all(|(_, s)| s == "COMPLETED"),
+            "level {k}: {tasks:?}; logs in {}",
+            out.join("slurm").display()
+        );
+    }
+    assert_eq!(c.states(&merge), vec![(String::new(), "COMPLETED".into())]);
+    let reference = single.wait();
+    assert_eq!(points(out), points(&reference), "merged = single machine");
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["refine"]["points_per_level"]
+            .as_array()
+            .unwrap()
+            .len(),
+        3
+    );
+    assert!(out.join("phase-diagram.html").exists());
+}
+
 /// A shard of the quick sweep with at least two points, so that its task can be cancelled
 /// between them.
 fn victim_shard(def: &SweepDefinition) -> Shard {
@@ -456,6 +527,19 @@ fn slurm_array_sweep_merges_to_the_single_machine_result() {
     let single_slow = Single::spawn(quick_s, &work.join("single-slow"), &slow);
     array_matches_single_machine(&c, quick_s, &work.join("array-fake"), single, &fake);
     laps.lap("array of 4 + merge job (fake classifier)");
+
+    let refined = work.join("circle.json");
+    fs::write(&refined, REFINED).unwrap();
+    let refined_s = refined.to_str().unwrap();
+    let circle = [
+        "--fake-classify-ms",
+        FAKE_MS,
+        "--fake-circle",
+        "-3.1,-1.9,1.35",
+    ];
+    let single = Single::spawn(refined_s, &work.join("single-refined"), &circle);
+    refined_arrays_match_single_machine(&c, refined_s, &work.join("array-refined"), single);
+    laps.lap("refined sweep: an array of 4 per level + merge (fake classifier)");
 
     if std::env::var("PEEL_SLURM_TEST_REAL").as_deref() != Ok("0") {
         let single_real = Single::spawn(quick_s, &work.join("single-real"), &[]);

@@ -304,9 +304,9 @@ pub fn refine_note(r: &RefineSummary, shard: Option<Shard>) -> String {
     let why = match r.stop {
         Stop::Pending => match shard {
             Some(_) => format!(
-                "level {} is still being classified by other shards: run level {} when they are done",
-                levels - 1,
-                levels
+                "level {} is still being classified by other shards; when they are done, run \
+                 the next level (or peel merge)",
+                levels - 1
             ),
             None => format!("level {} is incomplete", levels - 1),
         },
@@ -456,4 +456,35 @@ pub fn diagram(a: DiagramArgs) -> Result<ExitCode> {
     );
     print!("{}", summary.table());
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refine_note_as_the_readme_quotes_it() {
+        let r = RefineSummary {
+            levels: 2,
+            points_per_level: vec![9, 16, 36],
+            stop: Stop::Finest,
+            refused: 0,
+            full_grid_points: 81,
+            fraction_of_full_grid: 61.0 / 81.0,
+        };
+        assert_eq!(
+            refine_note(&r, None),
+            "refined: 61 points in levels 0..2 (9 + 16 + 36), 75.31% of the 81 points of a \
+             full grid at the finest spacing; reached the finest level, 2"
+        );
+        let pending = RefineSummary {
+            stop: Stop::Pending,
+            ..r
+        };
+        assert!(
+            refine_note(&pending, Some(Shard::new(0, 4).unwrap())).ends_with(
+                "level 2 is still being classified by other shards: run level 3 when they are done"
+            )
+        );
+    }
 }

@@ -228,10 +228,19 @@ fn shipped_sweeps_parse() {
     let overnight = SweepDefinition::from_file(dir.join("overnight.json")).unwrap();
     let i = overnight.axes.inertia.values();
     let m = overnight.axes.mass.values();
-    assert_eq!((i[0], *i.last().unwrap()), (1e-5, 1e-2));
-    assert_eq!((m[0], *m.last().unwrap()), (1e-4, 0.1));
-    assert_eq!(overnight.axes.velocity.values()[0], 0.5);
-    assert_eq!(*overnight.axes.velocity.values().last().unwrap(), 5.0);
+    assert_eq!((i[0], *i.last().unwrap()), (1e-5, 1e-1));
+    assert_eq!((m[0], *m.last().unwrap()), (1e-4, 0.3));
+    assert_eq!(
+        overnight.axes.velocity.values(),
+        vec![0.5, 1.0, 2.0, 3.0, 4.0, 4.5, 5.0]
+    );
+    // Half-decade steps in I (0.497 decade in m) refined 3 levels: 1/16 decade (0.062).
+    let refine = overnight.refine.as_ref().expect("overnight is refined");
+    let finest = |v: &[f64]| (v[1] / v[0]).log10() / (1u32 << refine.levels) as f64;
+    assert!((finest(&i) - 1.0 / 16.0).abs() < 1e-12, "{}", finest(&i));
+    assert!((finest(&m) - 1.0 / 16.0).abs() < 0.001, "{}", finest(&m));
+    let example = SweepDefinition::from_file(dir.join("refine-example.json")).unwrap();
+    assert_eq!(example.refine.as_ref().map(|r| r.levels), Some(2));
     let quick = SweepDefinition::from_file(dir.join("quick.json")).unwrap();
     assert!((4..=6).contains(&quick.len()));
     let (lo, hi) = peel_model::unstable_window();

@@ -8,7 +8,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use peel_model::Params;
-use peel_sweep::refine::{same_region, Stop};
+use peel_sweep::refine::{same_region, Known, Plan, Stop};
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE};
 use peel_sweep::{
     run_with, Class, ClassifierSettings, PointResult, Progress, RunOptions, SweepDefinition,
@@ -394,4 +394,31 @@ fn refinement_changes_the_fingerprint_and_a_grid_keeps_its_own() {
     let sf = read_sweep_file(&dir).unwrap();
     let def = SweepDefinition::from_json_str(&sf.definition.to_string(), "sweep.json").unwrap();
     assert_eq!(def.fingerprint(), sf.fingerprint);
+}
+
+#[test]
+fn the_committed_example_is_its_definition_refined() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let def = SweepDefinition::from_file(root.join("sweeps/refine-example.json")).unwrap();
+    let dir = root.join("results/refine-example");
+    assert_eq!(
+        read_sweep_file(&dir).unwrap().fingerprint,
+        def.fingerprint()
+    );
+    let points = read_points(&dir.join(POINTS_FILE)).unwrap();
+    // The levels planned again from the committed results are the ones they hold.
+    let plan = Plan::new(&def, &points.iter().cloned().collect::<Known>());
+    assert_eq!(plan.stop, Stop::Finest);
+    assert_eq!(
+        plan.levels.iter().map(Vec::len).collect::<Vec<_>>(),
+        [9, 16, 36]
+    );
+    assert_eq!(plan.len(), points.len());
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["refine"]["points_per_level"],
+        serde_json::json!([9, 16, 36])
+    );
+    assert_eq!(summary["refine"]["full_grid_points"], 81);
 }

@@ -72,12 +72,14 @@ const TITLE_H: u32 = 44;
 const LEGEND_ROW_H: u32 = 30;
 const LEGEND_ITEM_W: u32 = 215;
 
-/// The size (pixels) of the diagram of `points`.
-fn figure_size(points: &[PointResult]) -> (u32, u32) {
+/// The size (pixels) of the diagram of `points` under `title`: wide enough for the title
+/// (about 12.5 pixels a character at 22 px) even with a single panel.
+fn figure_size(points: &[PointResult], title: &str) -> (u32, u32) {
     let n = velocities(points).len().max(1);
     let cols = columns(n) as u32;
     let rows = n.div_ceil(cols as usize) as u32;
-    let width = (cols * PANEL_W).max(2 * LEGEND_ITEM_W + 40);
+    let title_w = (title.chars().count() as f64 * 12.5) as u32 + 40;
+    let width = (cols * PANEL_W).max(2 * LEGEND_ITEM_W + 40).max(title_w);
     let (_, legend_rows) = legend_layout(width);
     (
         width,
@@ -120,7 +122,7 @@ impl PhaseDiagram<'_> {
 
 impl Drawing for PhaseDiagram<'_> {
     fn size(&self) -> (u32, u32) {
-        figure_size(self.points)
+        figure_size(self.points, self.title)
     }
 
     fn render<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> DrawResult<DB> {
