@@ -22,12 +22,7 @@ fn page_commands_classify_their_points_again() {
     let o = peel(&["sweep", &def, "--out", out.to_str().unwrap(), "-q"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let html = fs::read_to_string(out.join("phase-diagram.html")).unwrap();
-    let json = html
-        .split("<script type=\"application/json\" id=\"data\">")
-        .nth(1)
-        .and_then(|s| s.split("</script>").next())
-        .unwrap();
-    let data: serde_json::Value = serde_json::from_str(json).unwrap();
+    let data = peel_figures::diagram::page_data(&html).expect("the page's data");
     let records: Vec<serde_json::Value> = fs::read_to_string(out.join("points.jsonl"))
         .unwrap()
         .lines()

@@ -10,7 +10,7 @@ use std::process::{Child, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
-use common::{cmd, lines_without_timing as lines, peel, stderr, write};
+use common::{cmd, lines_without_timing as lines, peel, spawn, stderr, write};
 
 /// 5 × 5 points by decades at V = 1 (inside the Hopf window) and V = 6 (a fixed point
 /// everywhere), refined 3 levels.
@@ -73,6 +73,14 @@ fn per_level(path: &Path) -> BTreeMap<u32, usize> {
     m
 }
 
+/// The points files of two results directories are the same, `wall_s` aside.
+fn same_points(a: &Path, b: &Path) {
+    assert_eq!(
+        lines(&a.join("points.jsonl")),
+        lines(&b.join("points.jsonl"))
+    );
+}
+
 fn kill(mut child: Child) {
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
@@ -126,7 +134,7 @@ fn killed_in_every_level_and_resumed_gives_the_same_points_file() {
         "{}",
         stderr(&o)
     );
-    assert_eq!(lines(&points), lines(&reference.join("points.jsonl")));
+    same_points(&out, &reference);
 }
 
 /// Runs shard `i` of `n`, at `level` if given; returns the exit code and stderr.
@@ -174,10 +182,7 @@ fn shards_level_by_level_merge_to_the_local_file() {
     let o = peel(&["merge", out_s]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stderr(&o).contains("refined: "), "{}", stderr(&o));
-    assert_eq!(
-        lines(&out.join("points.jsonl")),
-        lines(&reference.join("points.jsonl"))
-    );
+    same_points(&out, &reference);
     // Every shard has a part of every level: the levels are dealt one by one.
     for i in 0..3 {
         let levels = per_level(&out.join(format!("points.{i}.jsonl")));
@@ -206,11 +211,7 @@ fn shards_on_their_own_go_as_far_as_the_others_allow() {
                 let s = format!("{i}/3");
                 let mut args = sweep_args(&def, out.to_str().unwrap(), "5");
                 args.extend(["--shard", &s]);
-                cmd(&args)
-                    .stdout(Stdio::null())
-                    .stderr(Stdio::piped())
-                    .spawn()
-                    .unwrap()
+                spawn(&args)
             })
             .collect();
         for c in children {
@@ -221,10 +222,7 @@ fn shards_on_their_own_go_as_far_as_the_others_allow() {
             break;
         }
     }
-    assert_eq!(
-        lines(&out.join("points.jsonl")),
-        lines(&reference.join("points.jsonl"))
-    );
+    same_points(&out, &reference);
 }
 
 #[test]

@@ -5,10 +5,10 @@
 use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Output};
 
 mod common;
-use common::{cmd, lines_without_timing as lines, peel, stderr, write, PEEL};
+use common::{cmd, lines_without_timing as lines, peel, spawn, stderr, write, PEEL};
 
 /// 18 points, 3 of them (V = 6) stable.
 const GRID: &str = r#"{"name": "grid", "axes": {
@@ -56,7 +56,7 @@ fn shards_started_together_merge_to_the_single_machine_file() {
     // they share (and race to create) sweep.json.
     let children: Vec<_> = (0..3)
         .map(|i| {
-            cmd(&[
+            spawn(&[
                 "sweep",
                 &def,
                 "--out",
@@ -67,10 +67,6 @@ fn shards_started_together_merge_to_the_single_machine_file() {
                 "--fake-classify-ms",
                 "50",
             ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap()
         })
         .collect();
     for c in children {

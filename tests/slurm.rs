@@ -167,6 +167,12 @@ fn field(out: &str, key: &str) -> String {
 
 /// `peel slurm FILE --tasks 4 --out DIR --submit [extra]`: (array job, merge job).
 fn submit(c: &Cluster, def: &str, out: &Path, extra: &[&str]) -> (String, String) {
+    let stdout = submit_out(c, def, out, extra);
+    (field(&stdout, "array job"), field(&stdout, "merge job"))
+}
+
+/// `peel slurm FILE --tasks 4 --out DIR --submit [extra]`: what it printed.
+fn submit_out(c: &Cluster, def: &str, out: &Path, extra: &[&str]) -> String {
     let mut args = vec![
         "slurm",
         def,
@@ -186,7 +192,7 @@ fn submit(c: &Cluster, def: &str, out: &Path, extra: &[&str]) -> (String, String
         "peel slurm: {}{stdout}",
         text(&o.stderr)
     );
-    (field(&stdout, "array job"), field(&stdout, "merge job"))
+    stdout
 }
 
 /// A single-machine run of the sweep, started in the background (it runs while the array
@@ -321,6 +327,14 @@ fn array_matches_single_machine(
     assert_eq!(counts(out), counts(&reference));
 }
 
+/// The fake classifier with the circle as its boundary.
+const CIRCLE: [&str; 4] = [
+    "--fake-classify-ms",
+    FAKE_MS,
+    "--fake-circle",
+    "-3.1,-1.9,1.35",
+];
+
 /// A refined sweep of the fake classifier's circle: 3 × 3 coarse points at V = 1, two levels.
 const REFINED: &str = r#"{"name": "circle", "axes": {
     "inertia": {"log": {"from": 1e-5, "to": 1e-1, "count": 3}},
@@ -332,31 +346,7 @@ const REFINED: &str = r#"{"name": "circle", "axes": {
 /// after the one before (afterok), then the merge; every task and the merge complete, and
 /// the merged file equals the single-machine run's.
 fn refined_arrays_match_single_machine(c: &Cluster, def: &str, out: &Path, single: Single) {
-    let extra = [
-        "--fake-classify-ms",
-        FAKE_MS,
-        "--fake-circle",
-        "-3.1,-1.9,1.35",
-    ];
-    let mut args = vec![
-        "slurm",
-        def,
-        "--tasks",
-        "4",
-        "--out",
-        out.to_str().unwrap(),
-        "--time",
-        "10:00",
-        "--submit",
-    ];
-    args.extend_from_slice(&extra);
-    let o = c.run(PEEL, &args);
-    let stdout = text(&o.stdout);
-    assert!(
-        o.status.success(),
-        "peel slurm: {}{stdout}",
-        text(&o.stderr)
-    );
+    let stdout = submit_out(c, def, out, &CIRCLE);
     let arrays: Vec<String> = (0..=2)
         .map(|k| field(&stdout, &format!("array job (level {k})")))
         .collect();
@@ -531,13 +521,7 @@ fn slurm_array_sweep_merges_to_the_single_machine_result() {
     let refined = work.join("circle.json");
     fs::write(&refined, REFINED).unwrap();
     let refined_s = refined.to_str().unwrap();
-    let circle = [
-        "--fake-classify-ms",
-        FAKE_MS,
-        "--fake-circle",
-        "-3.1,-1.9,1.35",
-    ];
-    let single = Single::spawn(refined_s, &work.join("single-refined"), &circle);
+    let single = Single::spawn(refined_s, &work.join("single-refined"), &CIRCLE);
     refined_arrays_match_single_machine(&c, refined_s, &work.join("array-refined"), single);
     laps.lap("refined sweep: an array of 4 per level + merge (fake classifier)");
 

@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use super::sweep::FakeArgs;
+
 #[derive(Debug, Args)]
 pub struct MergeArgs {
     /// Results directory of a sharded sweep (sweep.json, points.<I>.jsonl, shard.<I>.json).
@@ -42,15 +44,7 @@ pub struct SlurmArgs {
     /// Submit the array, then the merge with --dependency=afterok:<array job id>.
     #[arg(long)]
     pub submit: bool,
-    /// Testing only: the tasks run `peel sweep --fake-classify-ms N`.
-    #[arg(long, hide = true, value_name = "N")]
-    pub fake_classify_ms: Option<u64>,
-    /// Testing only: the tasks run `peel sweep --fake-circle C`.
-    #[arg(
-        long,
-        hide = true,
-        value_name = "LOG10_I,LOG10_M,RADIUS",
-        allow_hyphen_values = true
-    )]
-    pub fake_circle: Option<String>,
+    /// Testing only: the tasks run `peel sweep` with these test-classifier flags.
+    #[command(flatten)]
+    pub fake: FakeArgs,
 }

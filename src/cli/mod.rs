@@ -22,7 +22,9 @@ pub use plot::{
     DaeArgs, ForceArgs, HistoryArgs, PaperArgs, PhaseArgs, PlotArgs, PlotCommand, SweepPlotArgs,
 };
 pub use point::{non_negative, perturb, positive};
-pub use sweep::{classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
+pub use sweep::{
+    classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, FakeArgs, SweepArgs,
+};
 
 #[derive(Debug, Parser)]
 #[command(

@@ -48,6 +48,13 @@ pub struct SweepArgs {
     /// the other shards' results allow.
     #[arg(long, value_name = "K")]
     pub level: Option<usize>,
+    #[command(flatten)]
+    pub fake: FakeArgs,
+}
+
+/// The hidden flags of the test classifiers (`peel sweep`, and `peel slurm` for its tasks).
+#[derive(Debug, Args)]
+pub struct FakeArgs {
     /// Testing only: replace the classifier by a fake that sleeps N ms per point and
     /// returns a synthetic, deterministic result.
     #[arg(long, hide = true, value_name = "N")]

@@ -320,7 +320,7 @@ pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
     let merge_script = slurm_dir.join("merge.sbatch");
     let submit_script = slurm_dir.join("submit.sh");
     let q = |p: &Path| sh_quote(&p.to_string_lossy());
-    let fake = Fake::of_flags(a.fake_classify_ms, a.fake_circle.as_deref())?
+    let fake = Fake::of_flags(&a.fake)?
         .map(|f| f.flags())
         .unwrap_or_default();
     let last = n - 1;

@@ -8,6 +8,7 @@ use anyhow::Result;
 use peel_model::Params;
 use peel_sweep::{Class, ClassifierSettings, ClassifyError, PointResult};
 
+use crate::cli::FakeArgs;
 use crate::report::usage;
 
 /// A circle in the (log10 I, log10 m) plane: the known boundary that refinement must find.
@@ -112,9 +113,9 @@ impl Fake {
     }
 
     /// The fake of the flags, if any: `--fake-circle` alone sleeps 0 ms.
-    pub fn of_flags(ms: Option<u64>, circle: Option<&str>) -> Result<Option<Fake>> {
-        let circle = circle.map(Circle::parse).transpose()?;
-        Ok(match (ms, circle) {
+    pub fn of_flags(a: &FakeArgs) -> Result<Option<Fake>> {
+        let circle = a.fake_circle.as_deref().map(Circle::parse).transpose()?;
+        Ok(match (a.fake_classify_ms, circle) {
             (None, None) => None,
             (ms, circle) => Some(Fake {
                 ms: ms.unwrap_or(0),

@@ -128,7 +128,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             _ => {}
         }
     }
-    let fake = Fake::of_flags(a.fake_classify_ms, a.fake_circle.as_deref())?;
+    let fake = Fake::of_flags(&a.fake)?;
     let out_dir = a.out.clone().unwrap_or_else(|| def.default_output());
     let opts = RunOptions {
         out_dir: out_dir.clone(),
@@ -359,7 +359,8 @@ pub fn check(a: CheckArgs) -> Result<ExitCode> {
         .num_threads(threads)
         .stack_size(16 << 20)
         .build()?;
-    let f = classify_fn(&settings, Fake::of_flags(a.fake_classify_ms, None)?);
+    let fake = a.fake_classify_ms.map(|ms| Fake { ms, circle: None });
+    let f = classify_fn(&settings, fake);
     let done = Mutex::new(0usize);
     let n = params.len();
     eprintln!(

@@ -31,6 +31,16 @@ pub fn cmd(args: &[&str]) -> Command {
     c
 }
 
+/// `peel ARGS` started in the background, stdout discarded, stderr kept for the message of
+/// a failure.
+pub fn spawn(args: &[&str]) -> std::process::Child {
+    cmd(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start peel")
+}
+
 pub fn peel(args: &[&str]) -> Output {
     cmd(args).output().expect("run peel")
 }

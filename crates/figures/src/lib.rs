@@ -20,7 +20,9 @@
 //! - Figures: [`force_figure`] / [`write_force`] (Fig. 1(b)), [`write_phase`] (Figs. 3,
 //!   4 for any point), [`history_run`], [`history_from_csv`] → [`HistoryRun`] →
 //!   [`write_history_figure`] (Fig. 3(e)), [`DaePlan`] → [`dae_figure`] / [`write_dae`]
-//!   (Fig. 2), [`diagram`] (Fig. 5 and `phase-diagram.svg` of a results directory), and
+//!   (Fig. 2), [`diagram`] (Fig. 5 and `phase-diagram.svg` of a results directory, as
+//!   symbols or as the filled regions of a refined sweep's mesh, and the interactive
+//!   `phase-diagram.html`), and
 //!   [`paper`]: all of them. [`Output`]: where they go and where progress lines go.
 //! - [`point_label`], [`num`]: how points and numbers are written; [`FigureError`]: the
 //!   crate's one error type.

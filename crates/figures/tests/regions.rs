@@ -11,9 +11,11 @@ use std::path::{Path, PathBuf};
 use peel_figures::diagram::{self, DiagramOptions, View};
 use peel_model::Params;
 use peel_sweep::refine::Lattice;
+use peel_sweep::runner::failed_record;
 use peel_sweep::store::{read_points, POINTS_FILE};
 use peel_sweep::{
-    run_with, Class, ClassifierSettings, PointResult, Progress, RunOptions, SweepDefinition,
+    run_with, Class, ClassifierSettings, ClassifyError, PointResult, Progress, RunOptions,
+    SweepDefinition,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -38,23 +40,16 @@ fn circle(p: &Params) -> PointResult {
     } else {
         Class::Periodic
     };
+    let note = ClassifyError::Synthetic {
+        note: "test".into(),
+    };
     PointResult {
-        inertia: p.inertia,
-        mass: p.mass,
-        velocity: p.velocity,
         class,
         exponents: vec![0.5, -1.0],
         stderr: vec![0.01, 0.0],
-        period: None,
-        section_points: None,
         t_transient: 3.0,
-        t_measured: 4.0,
-        liouville_mismatch: None,
-        stats: Default::default(),
-        wall_s: 0.0,
-        settings: ClassifierSettings::default(),
-        version: "test".into(),
         error: None,
+        ..failed_record(p, &ClassifierSettings::default(), note)
     }
 }
 
@@ -137,12 +132,7 @@ fn a_refined_sweep_is_drawn_as_regions_and_a_grid_as_symbols() {
     assert!(svg.contains("opacity=\"0.35\""), "tinted fills");
     // The page: every point's record and its command.
     let html = fs::read_to_string(files.html.as_ref().unwrap()).unwrap();
-    let json = html
-        .split("<script type=\"application/json\" id=\"data\">")
-        .nth(1)
-        .and_then(|s| s.split("</script>").next())
-        .unwrap();
-    let data: serde_json::Value = serde_json::from_str(json).unwrap();
+    let data = diagram::page_data(&html).expect("the page's data");
     assert_eq!(data["points"].as_array().unwrap().len(), points.len());
     assert_eq!(data["commands"].as_array().unwrap().len(), points.len());
     assert_eq!(data["regions_on"], true);

@@ -20,8 +20,10 @@
 //! Within the crate a module uses only those below it. At the bottom `class` and `error`,
 //! then `result` (which shares `ClassifierSettings` with `classify`, the one pair that
 //! use each other); `definition` uses its `axis` and `settings` readers (and their
-//! `fields` helpers); `store` the definition, results and summary; `shard` the store;
-//! `merge` the shards, the store and the `lock`; `runner` all of them.
+//! `fields` helpers) and the `refine` object's reader; `refine`'s lattice, rule and plan
+//! use the definition and results, `summary` the plan's summary; `store` the definition,
+//! results and summary; `shard` the store; `refine`'s step the store and the shards;
+//! `merge` the shards, the store, the plan and the `lock`; `runner` all of them.
 //!
 //! Nothing here draws: the phase diagram of a results directory is `peel-figures`' job,
 //! called by the front end after [`run()`] or [`merge()`].

@@ -14,6 +14,10 @@
 //!   points with the shard each belongs to, so that rerunning those shards and merging again
 //!   completes the sweep.
 //!
+//! For a refined sweep the points are those of the levels the results found determine
+//! ([`crate::refine::Plan`]): the missing ones are the first incomplete level's, each with
+//! its level and its shard in that level's partition.
+//!
 //! It holds the lock of `points.jsonl` meanwhile ([`SweepError::Busy`] if a run writes
 //! it). What it found is the [`MergeReport`].
 

@@ -9,10 +9,11 @@ use std::path::{Path, PathBuf};
 
 use peel_model::Params;
 use peel_sweep::refine::{same_region, Known, Plan, Stop};
+use peel_sweep::runner::failed_record;
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE};
 use peel_sweep::{
-    run_with, Class, ClassifierSettings, PointResult, Progress, RunOptions, SweepDefinition,
-    SweepSummary,
+    run_with, Class, ClassifierSettings, ClassifyError, PointResult, Progress, RunOptions,
+    SweepDefinition, SweepSummary,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -53,24 +54,15 @@ fn inside_log(li: f64, lm: f64) -> bool {
     (li - CENTRE.0).powi(2) + (lm - CENTRE.1).powi(2) < RADIUS * RADIUS
 }
 
+/// A result of `class` at `p`: the runner's record of a failed point, with the class put in.
 fn result(p: &Params, class: Class) -> PointResult {
+    let note = ClassifyError::Synthetic {
+        note: "test".into(),
+    };
     PointResult {
-        inertia: p.inertia,
-        mass: p.mass,
-        velocity: p.velocity,
         class,
-        exponents: vec![if class == Class::Chaotic { 1.0 } else { 0.0 }],
-        stderr: vec![0.0],
-        period: None,
-        section_points: None,
-        t_transient: 1.0,
-        t_measured: 1.0,
-        liouville_mismatch: None,
-        stats: Default::default(),
-        wall_s: 0.0,
-        settings: ClassifierSettings::default(),
-        version: "test".into(),
         error: None,
+        ..failed_record(p, &ClassifierSettings::default(), note)
     }
 }
 
@@ -359,21 +351,23 @@ fn refine_objects_are_checked() {
             "{refine}: {e}"
         );
     }
-    let one = r#"{"name": "x", "axes": {"inertia": [1e-3], "mass": [1e-3, 1e-2],
-        "velocity": [1]}, "refine": {"axes": ["mass", "inertia"], "levels": 2}}"#;
-    let e = SweepDefinition::from_json_str(one, "r.json")
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("`axes.inertia`") && e.contains("two values"),
-        "{e}"
-    );
-    let close = r#"{"name": "x", "axes": {"inertia": [1e-3, 1.000000001e-3], "mass": [1e-3, 1e-2],
-        "velocity": [1]}, "refine": {"axes": ["inertia", "mass"], "levels": 2}}"#;
-    let e = SweepDefinition::from_json_str(close, "r.json")
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("too close"), "{e}");
+    let refine = r#""refine": {"axes": ["mass", "inertia"], "levels": 2}}"#;
+    for (inertia, field, says) in [
+        ("[1e-3]", "axes.inertia", "two values"),
+        ("[1e-3, 1.000000001e-3]", "axes.inertia", "too close"),
+    ] {
+        let text = format!(
+            r#"{{"name": "x", "axes": {{"inertia": {inertia}, "mass": [1e-3, 1e-2],
+                "velocity": [1]}}, {refine}"#
+        );
+        let e = SweepDefinition::from_json_str(&text, "r.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(&format!("`{field}`")) && e.contains(says),
+            "{inertia}: {e}"
+        );
+    }
 }
 
 #[test]

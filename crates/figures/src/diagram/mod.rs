@@ -27,6 +27,7 @@ mod symbols;
 pub use chart::draw;
 pub use dir::{draw_dir, draw_dir_with, draw_sweep, sweep_name};
 pub use options::{DiagramFiles, DiagramOptions, View, HTML_FILE, PNG_FILE, SVG_FILE};
+pub use page::{classify_command, page_data};
 pub use region_view::class_rgb;
 pub use regions::{regions, Fill, PanelRegions, Segment};
 pub use symbols::label;

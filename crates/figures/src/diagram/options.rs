@@ -28,12 +28,12 @@ pub struct DiagramOptions {
     pub paper_symbols: bool,
 }
 
-/// The files written by [`draw_dir`] and [`draw_sweep`].
+/// The files written by [`super::draw_dir`] and [`super::draw_sweep`].
 #[derive(Debug, Clone)]
 pub struct DiagramFiles {
     pub svg: PathBuf,
     pub png: PathBuf,
-    /// The interactive page (written by [`draw_dir_with`] only).
+    /// The interactive page (written by [`super::draw_dir_with`] only).
     pub html: Option<PathBuf>,
     /// Points drawn.
     pub points: usize,

@@ -126,12 +126,21 @@ pub fn page(
          the command that classifies it again.</span></div>\n\
          <div id=\"legend\"></div>\n<div id=\"panels\"></div>\n\
          <div id=\"status\" role=\"status\"></div>\n<div id=\"tooltip\" hidden></div>\n\
-         <script type=\"application/json\" id=\"data\">{d}</script>\n\
+         {DATA_OPEN}{d}</script>\n\
          <script>\n{SCRIPT}</script>\n</body>\n</html>\n",
         t = html_escape(title),
         d = script_safe(&data.to_string()),
     )
 }
+
+/// The data embedded in a `phase-diagram.html`: `title`, `classes`, `regions`,
+/// `points` (the records, `settings` aside) and `commands` (one per point).
+pub fn page_data(html: &str) -> Option<Value> {
+    let json = html.split(DATA_OPEN).nth(1)?.split("</script>").next()?;
+    serde_json::from_str(json).ok()
+}
+
+const DATA_OPEN: &str = "<script type=\"application/json\" id=\"data\">";
 
 /// Writes the page to `path`.
 pub fn write_page(
