@@ -484,7 +484,8 @@ mod tests {
         };
         assert!(
             refine_note(&pending, Some(Shard::new(0, 4).unwrap())).ends_with(
-                "level 2 is still being classified by other shards: run level 3 when they are done"
+                "level 2 is still being classified by other shards; when they are done, run the \
+                 next level (or peel merge)"
             )
         );
     }

@@ -8,7 +8,7 @@
 //!
 //! A refined sweep ([`crate::refine`]) runs level after level: `classify_pending` the
 //! run's points of the pending level, plan again from the results, until the plan is
-//! complete (`run_levels`); a killed run resumes in the level it was in.
+//! complete (`refine::run_levels`); a killed run resumes in the level it was in.
 //!
 //! A sharded run ([`RunOptions::shard`], see [`crate::shard`]) classifies only its shard's
 //! points, into `points.<I>.jsonl` (same appending, resume and final sort), records its
@@ -37,7 +37,7 @@ use rayon::prelude::*;
 
 use crate::lock::{self, WriterLock};
 use crate::refine::lattice::key_of;
-use crate::refine::{self, RefineSummary};
+use crate::refine::{self, Batch};
 use crate::shard::{self, expected_cost, Shard};
 use crate::store::{self, PointsAppender};
 use crate::{classify, Class, ClassCounts, ClassifierSettings, ClassifyError, PointResult};
@@ -142,7 +142,17 @@ where
     let (ran, refine) = match def.refine {
         None => (job.run(&prepared.all, None, None, true)?, None),
         Some(_) => {
-            let (ran, plan) = job.run_levels()?;
+            let run = |all: &[Params], only: &[Params], level, first| {
+                job.run(all, Some(only), Some(level), first)
+            };
+            let (ran, plan) = refine::run_levels(
+                def,
+                &opts.out_dir,
+                &prepared.points_path,
+                opts.shard,
+                opts.level,
+                run,
+            )?;
             (ran, Some(plan))
         }
     };
@@ -168,16 +178,6 @@ struct Job<'a, F, P> {
     progress: &'a P,
 }
 
-/// What classifying one or more batches did.
-struct Ran {
-    /// Every result of the run's points file.
-    results: Vec<PointResult>,
-    computed: usize,
-    /// Points found finished at the start.
-    resumed: usize,
-    threads: usize,
-}
-
 impl<F, P> Job<'_, F, P>
 where
     F: Fn(&Params) -> PointResult + Sync,
@@ -192,7 +192,7 @@ where
         only: Option<&[Params]>,
         level: Option<usize>,
         first: bool,
-    ) -> Result<Ran, SweepError> {
+    ) -> Result<Batch, SweepError> {
         let whose = self
             .opts
             .shard
@@ -222,55 +222,12 @@ where
             self.classify_fn,
             self.progress,
         )?;
-        Ok(Ran {
+        Ok(Batch {
             results,
             computed: pending.len(),
             resumed: n_resumed,
             threads,
         })
-    }
-
-    /// A refined sweep: plans the levels from the results so far and classifies the run's
-    /// part of the pending one (or of `opts.level`), until there is nothing left for it.
-    fn run_levels(&self) -> Result<(Ran, RefineSummary), SweepError> {
-        let (mut computed, mut resumed, mut threads) = (0, None, 0);
-        let mut last = None;
-        loop {
-            let next = refine::next(
-                self.def,
-                &self.opts.out_dir,
-                &self.prepared.points_path,
-                self.opts.shard,
-                self.opts.level,
-            )?;
-            let (level, points) = next
-                .run
-                .unwrap_or_else(|| (next.plan.levels.len() - 1, Vec::new()));
-            // A level's points are in the points file once classified, so the same batch
-            // planned twice means the file lost them: stop rather than loop.
-            if !points.is_empty() && last == Some((level, points.len())) {
-                return Err(SweepError::Corrupt {
-                    path: self.prepared.points_path.clone(),
-                    line: 0,
-                    message: format!(
-                        "level {level}: {} points classified but not found in the file",
-                        points.len()
-                    ),
-                });
-            }
-            if points.is_empty() {
-                let mut ran = self.run(&next.all, Some(&[]), Some(level), resumed.is_none())?;
-                ran.computed = computed;
-                ran.resumed = resumed.unwrap_or(ran.resumed);
-                ran.threads = ran.threads.max(threads);
-                return Ok((ran, next.plan.summary()));
-            }
-            last = Some((level, points.len()));
-            let ran = self.run(&next.all, Some(&points), Some(level), resumed.is_none())?;
-            resumed.get_or_insert(ran.resumed);
-            computed += ran.computed;
-            threads = threads.max(ran.threads);
-        }
     }
 }
 

@@ -10,8 +10,9 @@
 //!   each with exact coordinates, so that points are keyed by their bits as a grid's are.
 //! - [`plan`]: the levels as a function of the results ([`Plan`], [`Known`], [`Stop`]).
 //! - `rule`: when a cell is split ([`same_region`], [`splits`]).
-//! - `step`: what a run (or a shard, one level at a time) classifies next; the runner
-//!   calls it level after level, so a killed run resumes at the level it was in.
+//! - `step`: what a run (or a shard, one level at a time) classifies next, and
+//!   `run_levels`, the loop over levels the runner hands its classifier to, so a killed
+//!   run resumes at the level it was in.
 //! - `spec`: reading the `refine` object of a definition.
 //!
 //! Everything a level needs is in the points files, so a refined sweep resumes, shards and
@@ -30,4 +31,4 @@ pub use rule::{same_region, splits};
 pub use spec::{Refine, MAX_LEVELS, REFINED_AXES};
 
 pub(crate) use spec::parse_refine;
-pub(crate) use step::next;
+pub(crate) use step::{run_levels, Batch};

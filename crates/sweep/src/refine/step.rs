@@ -13,10 +13,10 @@ use std::path::Path;
 use peel_model::Params;
 
 use super::lattice::{key_of, Key};
-use super::plan::{record_key, Known, Plan};
+use super::plan::{record_key, Known, Plan, RefineSummary};
 use crate::shard::{assign, read_shard_file, shard_indices, Shard};
 use crate::store::{read_points_checked, POINTS_FILE};
-use crate::{SweepDefinition, SweepError};
+use crate::{PointResult, SweepDefinition, SweepError};
 
 /// The plan, and what the run does next.
 #[derive(Debug)]
@@ -130,4 +130,65 @@ pub(crate) fn next(
         .collect();
     let run = (!points.is_empty()).then_some((target, points));
     Ok(Next { plan, all, run })
+}
+
+/// What classifying one batch, or all the batches of a run, did.
+#[derive(Debug)]
+pub(crate) struct Batch {
+    /// Every result of the run's points file.
+    pub results: Vec<PointResult>,
+    /// Points classified.
+    pub computed: usize,
+    /// Points found finished at the start.
+    pub resumed: usize,
+    pub threads: usize,
+}
+
+/// Runs a refined sweep's levels: plans them from the results so far ([`next`]) and has
+/// `run(all, points, level, first)` classify the run's `points` of the pending level (or of
+/// `level`, for a shard run one level at a time) with `all` the records its file may hold,
+/// until nothing is left for it. `first` marks the first batch of the run.
+pub(crate) fn run_levels(
+    def: &SweepDefinition,
+    dir: &Path,
+    own: &Path,
+    shard: Option<Shard>,
+    level: Option<usize>,
+    mut run: impl FnMut(&[Params], &[Params], usize, bool) -> Result<Batch, SweepError>,
+) -> Result<(Batch, RefineSummary), SweepError> {
+    let (mut computed, mut resumed, mut threads) = (0, None, 0);
+    let mut last = None;
+    loop {
+        let next = next(def, dir, own, shard, level)?;
+        let (k, points) = next
+            .run
+            .unwrap_or_else(|| (next.plan.levels.len() - 1, Vec::new()));
+        // A level's points are in the points file once classified, so the same batch
+        // planned twice means the file lost them: stop rather than loop.
+        if !points.is_empty() && last == Some((k, points.len())) {
+            return Err(SweepError::Corrupt {
+                path: own.to_path_buf(),
+                line: 0,
+                message: format!(
+                    "level {k}: {} points classified but not found in the file",
+                    points.len()
+                ),
+            });
+        }
+        last = Some((k, points.len()));
+        // The last call (no points) reads back every result for the run's summary.
+        let b = run(&next.all, &points, k, resumed.is_none())?;
+        resumed.get_or_insert(b.resumed);
+        computed += b.computed;
+        threads = threads.max(b.threads);
+        if points.is_empty() {
+            let all = Batch {
+                computed,
+                resumed: resumed.unwrap_or(0),
+                threads,
+                ..b
+            };
+            return Ok((all, next.plan.summary()));
+        }
+    }
 }
