@@ -73,7 +73,7 @@ function expectedLines(p) {
       `${x.toExponential(4)} ± ${p.stderr[j].toExponential(1)}`).join(", "));
   }
   if (typeof p.period === "number") lines.push(`period: ${p.period} s`);
-  lines.push(`transient: ${p.t_transient} s`);
+  if (typeof p.t_transient === "number") lines.push(`transient: ${p.t_transient} s`);
   return lines;
 }
 

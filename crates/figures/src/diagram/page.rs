@@ -160,14 +160,9 @@ mod tests {
 
     #[test]
     fn commands_carry_the_settings_that_differ() {
-        let mut r: PointResult = serde_json::from_value(json!({
-            "inertia": 1e-2, "mass": 0.1, "velocity": 4.0, "class": "periodic",
-            "exponents": [], "stderr": [], "period": null, "section_points": null,
-            "t_transient": 0.0, "t_measured": 0.0, "liouville_mismatch": null,
-            "stats": peel_solver::Stats::default(), "wall_s": 0.0,
-            "settings": ClassifierSettings::default(), "version": "t", "error": null
-        }))
-        .unwrap();
+        let p = peel_model::Params::new(1e-2, 0.1, 4.0).unwrap();
+        let why = peel_sweep::ClassifyError::Synthetic { note: "t".into() };
+        let mut r = peel_sweep::runner::failed_record(&p, &ClassifierSettings::default(), why);
         assert_eq!(classify_command(&r), "peel classify -I 0.01 -m 0.1 -V 4");
         r.settings.rtol = 1e-7;
         assert_eq!(
