@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use peel_figures::diagram::{DiagramOptions, View};
 use peel_sweep::{ClassifierSettings, Shard};
 
 use super::point::PointArgs;
@@ -42,10 +43,31 @@ pub struct SweepArgs {
     /// SLURM_ARRAY_TASK_COUNT when both are set (an --array=0-(N-1) job array).
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
+    /// A refined sweep's shard: classify only level K (0 = the coarse grid); the levels
+    /// before it must be complete in the directory. Default: every level in turn, as far as
+    /// the other shards' results allow.
+    #[arg(long, value_name = "K")]
+    pub level: Option<usize>,
+    #[command(flatten)]
+    pub fake: FakeArgs,
+}
+
+/// The hidden flags of the test classifiers (`peel sweep`, and `peel slurm` for its tasks).
+#[derive(Debug, Args)]
+pub struct FakeArgs {
     /// Testing only: replace the classifier by a fake that sleeps N ms per point and
     /// returns a synthetic, deterministic result.
     #[arg(long, hide = true, value_name = "N")]
     pub fake_classify_ms: Option<u64>,
+    /// Testing only: the fake classifier with a known boundary: chaotic inside the circle of
+    /// RADIUS decades around (LOG10_I, LOG10_M), periodic outside (inside the Hopf window).
+    #[arg(
+        long,
+        hide = true,
+        value_name = "LOG10_I,LOG10_M,RADIUS",
+        allow_hyphen_values = true
+    )]
+    pub fake_circle: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -68,6 +90,36 @@ pub struct CheckArgs {
 pub struct DiagramArgs {
     /// Results directory (with points.jsonl).
     pub dir: PathBuf,
+    /// symbols: one symbol per point, as in the paper; regions: the cells of the mesh
+    /// filled by class with the boundaries and the points on top. Default: regions for a
+    /// refined sweep, symbols for a grid.
+    #[arg(long, value_enum)]
+    pub view: Option<ViewArg>,
+    /// In the regions view, draw the points as the paper's symbols (in their class's
+    /// colour) rather than dots.
+    #[arg(long)]
+    pub paper_symbols: bool,
+}
+
+/// `--view`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum ViewArg {
+    Symbols,
+    Regions,
+}
+
+impl DiagramArgs {
+    /// The drawing options of the flags.
+    pub fn options(&self) -> DiagramOptions {
+        DiagramOptions {
+            view: match self.view {
+                None => View::Auto,
+                Some(ViewArg::Symbols) => View::Symbols,
+                Some(ViewArg::Regions) => View::Regions,
+            },
+            paper_symbols: self.paper_symbols,
+        }
+    }
 }
 
 /// `--threads`: `None` for all cores (0 to the runner), else at least 1.

@@ -8,6 +8,9 @@
 //! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
 //!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
 //! - [`summary`]: [`SweepSummary`] (`summary.json`) and [`ClassCounts`].
+//! - [`refine`]: refined sweeps, level by level where the classes change: the lattice of
+//!   points, the [`refine::Plan`] of levels from the results, the split rule
+//!   ([`refine::same_region`]).
 //! - [`shard`]: a deterministic, cost-balanced partition of a sweep into [`Shard`]s (one per
 //!   machine or Slurm array task), and [`merge()`] of their results ([`MergeReport`]).
 //! - [`SweepError`]: what reading, running and writing a sweep can meet;
@@ -17,8 +20,10 @@
 //! Within the crate a module uses only those below it. At the bottom `class` and `error`,
 //! then `result` (which shares `ClassifierSettings` with `classify`, the one pair that
 //! use each other); `definition` uses its `axis` and `settings` readers (and their
-//! `fields` helpers); `store` the definition, results and summary; `shard` the store;
-//! `merge` the shards, the store and the `lock`; `runner` all of them.
+//! `fields` helpers) and the `refine` object's reader; `refine`'s lattice, rule and plan
+//! use the definition and results, `summary` the plan's summary; `store` the definition,
+//! results and summary; `shard` the store; `refine`'s step the store and the shards;
+//! `merge` the shards, the store, the plan and the `lock`; `runner` all of them.
 //!
 //! Nothing here draws: the phase diagram of a results directory is `peel-figures`' job,
 //! called by the front end after [`run()`] or [`merge()`].
@@ -31,6 +36,7 @@ mod error;
 mod fields;
 mod lock;
 pub mod merge;
+pub mod refine;
 mod result;
 pub mod runner;
 mod settings;
