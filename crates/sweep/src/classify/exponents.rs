@@ -253,16 +253,22 @@ pub(super) fn run(
         let decided = l.decided;
         evidence.looks.push(l);
         next_h += 1;
+        if why.is_some() {
+            // The tangent map is not accurate enough at these tolerances: stop here.
+            out.defect_exceeded = true;
+            out.why_not = why;
+            break;
+        }
         if decided.is_some() {
             out.class = decided;
             evidence.decided_at = Some(horizons[next_h - 1]);
             break;
         }
         if next_h == horizons.len() {
-            out.why_not =
-                Some(why.unwrap_or_else(|| {
-                    format!("the exponents did not decide by {} s", s.lyap_max_s)
-                }));
+            out.why_not = Some(format!(
+                "the exponents did not decide by {} s",
+                s.lyap_max_s
+            ));
             break;
         }
     }

@@ -224,16 +224,20 @@ fn measure(
         return measure(ctx, reached, r, false);
     }
     record_exponents(ctx, r, &m);
+    let indications = record_indicators(ctx, &m);
     let Some(class) = m.class else {
         ctx.ev.say(format!(
             "Exponents: undecided ({}).",
             m.why_not.as_deref().unwrap_or("no decision")
         ));
+        ctx.ev.say(describe_indicators(ctx, &m, &[]));
         r.class = Class::Undecided;
         return Ok(());
     };
     ctx.ev.say(describe_look(&m, class));
-    r.class = match indicators_agree(ctx, &m, class) {
+    let against = contradictions(class, &indications);
+    ctx.ev.say(describe_indicators(ctx, &m, &against));
+    r.class = match against.is_empty() {
         false => Class::Undecided,
         true if s.recheck_factor > 0.0 => recheck(ctx, reached, &s, class)?,
         true => class,
@@ -260,8 +264,8 @@ fn describe_look(m: &Measured, class: Class) -> String {
     )
 }
 
-/// Stage 6: the indicators' evidence, and whether they leave the class standing.
-fn indicators_agree(ctx: &mut Ctx<'_>, m: &Measured, class: Class) -> bool {
+/// Stage 6: the second indicators' evidence, recorded whatever the exponents said.
+fn record_indicators(ctx: &mut Ctx<'_>, m: &Measured) -> Vec<(&'static str, Indication)> {
     let s = ctx.s;
     let mut ind = vec![];
     if let Some(z) = &m.zero_one {
@@ -280,26 +284,21 @@ fn indicators_agree(ctx: &mut Ctx<'_>, m: &Measured, class: Class) -> bool {
             indicates: i,
         });
     }
-    let against = contradictions(class, &ind);
-    ctx.ev.say(format!(
+    ind
+}
+
+/// The indicators in words, with those that contradict the exponents.
+fn describe_indicators(ctx: &Ctx<'_>, m: &Measured, against: &[&str]) -> String {
+    let word = |i: Indication| format!("{i:?}").to_lowercase();
+    format!(
         "Second indicators: 0–1 test K = {} ({}), broadband fraction of F {} ({}){}.",
         m.zero_one.as_ref().map_or("—".into(), |z| format!(
             "{:.3} (IQR {:.3}, {} points)",
             z.k, z.k_iqr, z.n
         )),
-        ctx.ev
-            .zero_one
-            .as_ref()
-            .map_or("—".into(), |z| format!("{:?}", z.indicates)
-                .to_lowercase()),
-        m.psd
-            .as_ref()
-            .map_or("—".into(), |p| format!("{:.2e}", p.broadband_fraction)),
-        ctx.ev
-            .spectrum
-            .as_ref()
-            .map_or("—".into(), |p| format!("{:?}", p.indicates)
-                .to_lowercase()),
+        ctx.ev.zero_one.as_ref().map_or("—".into(), |z| word(z.indicates)),
+        m.psd.as_ref().map_or("—".into(), |p| format!("{:.2e}", p.broadband_fraction)),
+        ctx.ev.spectrum.as_ref().map_or("—".into(), |p| word(p.indicates)),
         if against.is_empty() {
             String::new()
         } else {
@@ -309,8 +308,7 @@ fn indicators_agree(ctx: &mut Ctx<'_>, m: &Measured, class: Class) -> bool {
                 if against.len() == 1 { "s" } else { "" }
             )
         }
-    ));
-    against.is_empty()
+    )
 }
 
 /// Stage 7: the same measurement at tighter tolerances; the class if it agrees.

@@ -126,7 +126,7 @@ impl Default for ClassifierSettings {
             block_s: 10.0,
             n_batches: 10,
             lyap_min_s: 200.0,
-            lyap_max_s: 1600.0,
+            lyap_max_s: 6400.0,
             alpha: 2.7e-3,
             zero_tol: 0.01,
             marginal_max: 0.1,
@@ -143,7 +143,7 @@ impl Default for ClassifierSettings {
             broadband_lines: 1e-2,
             broadband_chaotic: 3e-2,
             recheck_factor: 10.0,
-            wall_budget_s: 3600.0,
+            wall_budget_s: 14400.0,
         }
     }
 }
@@ -217,7 +217,7 @@ mod tests {
     #[test]
     fn horizons_double_up_to_the_last() {
         let s = ClassifierSettings::default();
-        assert_eq!(s.horizons(), vec![200.0, 400.0, 800.0, 1600.0]);
+        assert_eq!(s.horizons(), vec![200.0, 400.0, 800.0, 1600.0, 3200.0, 6400.0]);
         let s = ClassifierSettings {
             lyap_min_s: 150.0,
             lyap_max_s: 500.0,
