@@ -296,9 +296,17 @@ fn describe_indicators(ctx: &Ctx<'_>, m: &Measured, against: &[&str]) -> String 
             "{:.3} (IQR {:.3}, {} points)",
             z.k, z.k_iqr, z.n
         )),
-        ctx.ev.zero_one.as_ref().map_or("—".into(), |z| word(z.indicates)),
-        m.psd.as_ref().map_or("—".into(), |p| format!("{:.2e}", p.broadband_fraction)),
-        ctx.ev.spectrum.as_ref().map_or("—".into(), |p| word(p.indicates)),
+        ctx.ev
+            .zero_one
+            .as_ref()
+            .map_or("—".into(), |z| word(z.indicates)),
+        m.psd
+            .as_ref()
+            .map_or("—".into(), |p| format!("{:.2e}", p.broadband_fraction)),
+        ctx.ev
+            .spectrum
+            .as_ref()
+            .map_or("—".into(), |p| word(p.indicates)),
         if against.is_empty() {
             String::new()
         } else {

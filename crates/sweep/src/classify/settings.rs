@@ -217,7 +217,10 @@ mod tests {
     #[test]
     fn horizons_double_up_to_the_last() {
         let s = ClassifierSettings::default();
-        assert_eq!(s.horizons(), vec![200.0, 400.0, 800.0, 1600.0, 3200.0, 6400.0]);
+        assert_eq!(
+            s.horizons(),
+            vec![200.0, 400.0, 800.0, 1600.0, 3200.0, 6400.0]
+        );
         let s = ClassifierSettings {
             lyap_min_s: 150.0,
             lyap_max_s: 500.0,
