@@ -44,6 +44,6 @@ pub use definition::{Axes, Axis, Range, SweepDefinition};
 pub use error::{ClassifyError, ErrorKind, SweepError};
 pub use merge::{merge, MergeReport};
 pub use result::{PointError, PointResult};
-pub use runner::{run, run_with, Progress, RunOptions};
+pub use runner::{run, run_until, run_with, Progress, RunOptions};
 pub use shard::Shard;
 pub use summary::{ClassCounts, SweepSummary};

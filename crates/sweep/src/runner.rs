@@ -25,6 +25,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -118,6 +119,24 @@ where
     F: Fn(&Params) -> PointResult + Sync,
     P: Fn(&Progress<'_>) + Sync,
 {
+    run_until(def, opts, classify_fn, progress, &AtomicBool::new(false))
+}
+
+/// [`run_with`] that stops when `cancel` becomes true (a front end's Ctrl-C): no point starts
+/// after that, the points in flight finish and are recorded, and the run returns
+/// [`SweepError::Interrupted`] without sorting the points file or writing the summary, so
+/// that rerunning resumes it like a killed run.
+pub fn run_until<F, P>(
+    def: &SweepDefinition,
+    opts: &RunOptions,
+    classify_fn: F,
+    progress: P,
+    cancel: &AtomicBool,
+) -> Result<SweepSummary, SweepError>
+where
+    F: Fn(&Params) -> PointResult + Sync,
+    P: Fn(&Progress<'_>) + Sync,
+{
     let start = Instant::now();
     let prepared = prepare(def, opts)?;
     let whose = opts
@@ -140,6 +159,7 @@ where
         &def.classifier,
         &classify_fn,
         &progress,
+        cancel,
     )?;
     let mut summary = finish(def, opts, &prepared, results)?;
     summary.computed = pending.len();
@@ -285,6 +305,7 @@ fn classify_pending<F, P>(
     settings: &ClassifierSettings,
     classify_fn: &F,
     progress: &P,
+    cancel: &AtomicBool,
 ) -> Result<(Vec<PointResult>, usize), SweepError>
 where
     F: Fn(&Params) -> PointResult + Sync,
@@ -304,6 +325,16 @@ where
     // A failure stops the run; the error itself is kept in the state.
     let _ = pool.install(|| {
         pending.iter().par_bridge().try_for_each(|&p| {
+            if cancel.load(Ordering::Relaxed) {
+                let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
+                let (done, total) = (g.results.len(), g.total);
+                g.error.get_or_insert(SweepError::Interrupted {
+                    path: path.clone(),
+                    done,
+                    total,
+                });
+                return Err(());
+            }
             let r = run_point(p, settings, classify_fn);
             let line = store::record_line(&r, &path);
             let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
