@@ -8,6 +8,8 @@
 //! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
 //!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
 //! - [`summary`]: [`SweepSummary`] (`summary.json`) and [`ClassCounts`].
+//! - [`table`]: the points as flattened, typed columns; [`parquet`] writes them to
+//!   `points.parquet` when a sweep or a merge finishes.
 //! - [`shard`]: a deterministic, cost-balanced partition of a sweep into [`Shard`]s (one per
 //!   machine or Slurm array task), and [`merge()`] of their results ([`MergeReport`]).
 //! - [`SweepError`]: what reading, running and writing a sweep can meet;
@@ -31,12 +33,14 @@ mod error;
 mod fields;
 mod lock;
 pub mod merge;
+pub mod parquet;
 mod result;
 pub mod runner;
 mod settings;
 pub mod shard;
 pub mod store;
 pub mod summary;
+pub mod table;
 
 pub use class::Class;
 pub use classify::{classify, ClassifierSettings};

@@ -350,6 +350,7 @@ fn write_merged(
         });
     }
     write_sorted_points(&dir.join(POINTS_FILE), &mut results)?;
+    crate::parquet::write_parquet(dir, &results)?;
     let mut summary = SweepSummary::from_points(&report.name, &report.fingerprint, &results);
     summary.merge = Some(MergeInfo {
         shards: report.shard_counts.iter().copied().collect(),

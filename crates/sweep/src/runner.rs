@@ -360,6 +360,9 @@ fn finish(
     mut results: Vec<PointResult>,
 ) -> Result<SweepSummary, SweepError> {
     store::write_sorted_points(&prepared.points_path, &mut results)?;
+    if opts.shard.is_none() {
+        crate::parquet::write_parquet(&opts.out_dir, &results)?;
+    }
     let mut summary = SweepSummary::from_points(&def.name, &def.fingerprint(), &results);
     summary.out_dir = opts.out_dir.clone();
     summary.moved_aside = prepared.moved_aside.clone();
