@@ -1,10 +1,11 @@
 //! `peel`: the command-line front end. Raw flags are turned into validated settings in
 //! [`cli`], the commands in [`cmd`] call the library crates, and [`report`] maps errors to
-//! exit codes (2 for the user's, 1 for failures).
+//! exit codes (2 for the user's, 1 for failures). `cli` and `report` are the package's
+//! library (`src/lib.rs`), which the Python package shares.
 
-mod cli;
 mod cmd;
-mod report;
+
+use peel::{cli, report};
 
 use std::process::ExitCode;
 

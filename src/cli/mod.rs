@@ -17,11 +17,13 @@ use std::any::TypeId;
 use clap::{Command as ClapCommand, CommandFactory, FromArgMatches, Parser, Subcommand};
 
 pub use cluster::{MergeArgs, SlurmArgs};
-pub use model::{FloquetArgs, Format, LyapunovArgs, SimulateArgs, StabilityArgs};
+pub use model::{
+    FloquetArgs, Format, LyapunovArgs, LyapunovRun, SimulateArgs, SimulateRun, StabilityArgs,
+};
 pub use plot::{
     DaeArgs, ForceArgs, HistoryArgs, PaperArgs, PhaseArgs, PlotArgs, PlotCommand, SweepPlotArgs,
 };
-pub use point::{non_negative, perturb, positive};
+pub use point::{non_negative, perturb, positive, ConstArgs, PointArgs, TolArgs};
 pub use sweep::{classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
 
 #[derive(Debug, Parser)]

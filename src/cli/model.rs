@@ -3,8 +3,13 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
+use peel_lyapunov::Settings;
+use peel_model::dae_study::Grid;
+use peel_model::Params;
+use peel_solver::Config;
 
-use super::point::{PointArgs, TolArgs};
+use super::point::{non_negative, perturb, positive, PointArgs, TolArgs};
+use crate::report::UsageError;
 
 /// How `peel simulate` writes the trajectory.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -116,4 +121,83 @@ pub struct FloquetArgs {
     pub perturb: f64,
     #[arg(long)]
     pub json: bool,
+}
+
+/// What `peel simulate` (and the Python `peel.simulate`) runs, validated.
+#[derive(Debug, Clone)]
+pub struct SimulateRun {
+    pub params: Params,
+    /// The output samples: every `dt` from the end of the transient to `t_end`.
+    pub grid: Grid,
+    /// Relative raise of `v` at the fixed point, the initial state.
+    pub perturb: f64,
+    pub config: Config,
+}
+
+impl SimulateArgs {
+    /// Checks the flags, in the order their errors are reported.
+    pub fn validated(&self) -> Result<SimulateRun, UsageError> {
+        let params = self.point.params()?;
+        positive("t-end", self.t_end)?;
+        positive("dt", self.dt)?;
+        non_negative("transient", self.transient)?;
+        if self.transient >= self.t_end {
+            return Err(UsageError(format!(
+                "--transient ({}) must be below --t-end ({})",
+                self.transient, self.t_end
+            )));
+        }
+        let perturb = perturb(self.perturb)?;
+        let config = self.tol.config()?;
+        let grid = Grid {
+            from: self.transient,
+            t_end: self.t_end,
+            dt: self.dt,
+        };
+        Ok(SimulateRun {
+            params,
+            grid,
+            perturb,
+            config,
+        })
+    }
+}
+
+/// What `peel lyapunov` (and the Python `peel.lyapunov`) runs, validated; the spectrum
+/// settings are checked by `peel_lyapunov::spectrum` itself.
+#[derive(Debug, Clone)]
+pub struct LyapunovRun {
+    pub params: Params,
+    pub config: Config,
+    pub settings: Settings,
+}
+
+impl LyapunovArgs {
+    /// Checks the flags, in the order their errors are reported; `history` asks for the
+    /// running estimates every `history_dt` (the CLI's `--history FILE`).
+    pub fn validated(&self, history: bool) -> Result<LyapunovRun, UsageError> {
+        let params = self.point.params()?;
+        positive("t-end", self.t_end)?;
+        positive("tangent-tol", self.tangent_tol)?;
+        non_negative("history-dt", self.history_dt)?;
+        let config = self
+            .tol
+            .config()?
+            .with_tangent_tol(self.tangent_tol, self.tangent_tol)
+            .with_tangent_error_control(!self.no_tangent_control);
+        let settings = Settings {
+            k: self.k,
+            transient: self.transient,
+            tangent_transient: self.tangent_transient,
+            t_measure: self.t_end,
+            tau: self.tau,
+            n_blocks: self.blocks,
+            history_dt: if history { self.history_dt } else { 0.0 },
+        };
+        Ok(LyapunovRun {
+            params,
+            config,
+            settings,
+        })
+    }
 }

@@ -8,31 +8,20 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use peel_lyapunov::{floquet, spectrum, Settings};
+use peel_lyapunov::{floquet, spectrum};
 use peel_model::TapeModel;
 use peel_solver::events::Direction;
 use peel_solver::{Rodas, StepOutcome};
 use serde_json::json;
 
 use super::writer::TrajectoryWriter;
-use crate::cli::{
-    non_negative, perturb, positive, FloquetArgs, LyapunovArgs, SimulateArgs, StabilityArgs,
-};
+use crate::cli::{non_negative, positive, FloquetArgs, LyapunovArgs, SimulateArgs, StabilityArgs};
 use crate::report::{fig_err, usage};
 
 pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
-    let model = TapeModel::new(a.point.params()?)?;
-    positive("t-end", a.t_end)?;
-    positive("dt", a.dt)?;
-    non_negative("transient", a.transient)?;
-    if a.transient >= a.t_end {
-        return Err(usage(format!(
-            "--transient ({}) must be below --t-end ({})",
-            a.transient, a.t_end
-        )));
-    }
-    perturb(a.perturb)?;
-    let cfg = a.tol.config()?;
+    let run = a.validated()?;
+    let model = TapeModel::new(run.params)?;
+    let cfg = run.config;
     let sink: Option<Box<dyn Write>> = match (&a.out, a.json) {
         (Some(p), _) => Some(Box::new(BufWriter::new(
             File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
@@ -44,12 +33,12 @@ pub fn simulate(a: SimulateArgs) -> Result<ExitCode> {
         .map(|s| TrajectoryWriter::new(s, a.format))
         .transpose()?;
     let start = Instant::now();
-    let mut s = Rodas::new(&model, cfg, 0.0, model.perturbed_start(a.perturb))?;
+    let mut s = Rodas::new(&model, cfg, 0.0, model.perturbed_start(run.perturb))?;
     s.set_stop_time(a.t_end)?;
     // Sample times are i·dt from the end of the transient, computed by multiplication so
     // that no rounding error accumulates over millions of samples.
     let mut i: u64 = 0;
-    let sample = |i: u64| a.transient + i as f64 * a.dt;
+    let sample = |i: u64| run.grid.at(i);
     let mut row = [0.0; 6];
     let mut y = [0.0; 4];
     let result: Result<()> = (|| loop {
@@ -102,15 +91,7 @@ pub fn stability(a: StabilityArgs) -> Result<ExitCode> {
     let model = TapeModel::new(a.point.params()?)?;
     let st = model.stability()?;
     if a.json {
-        let fp = st.fixed_point;
-        println!(
-            "{}",
-            json!({
-                "fixed_point": {"alpha": fp[0], "omega": fp[1], "u": fp[2], "v": fp[3]},
-                "eigenvalues": st.eigenvalues,
-                "stable": st.stable,
-            })
-        );
+        println!("{}", peel::json::stability(&st));
     } else {
         let fp = st.fixed_point;
         println!(
@@ -148,28 +129,9 @@ fn progress_bar(quiet: bool, len: u64) -> ProgressBar {
 }
 
 pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
-    let model = TapeModel::new(a.point.params()?)?;
-    positive("t-end", a.t_end)?;
-    positive("tangent-tol", a.tangent_tol)?;
-    non_negative("history-dt", a.history_dt)?;
-    let cfg = a
-        .tol
-        .config()?
-        .with_tangent_tol(a.tangent_tol, a.tangent_tol)
-        .with_tangent_error_control(!a.no_tangent_control);
-    let settings = Settings {
-        k: a.k,
-        transient: a.transient,
-        tangent_transient: a.tangent_transient,
-        t_measure: a.t_end,
-        tau: a.tau,
-        n_blocks: a.blocks,
-        history_dt: if a.history.is_some() {
-            a.history_dt
-        } else {
-            0.0
-        },
-    };
+    let run = a.validated(a.history.is_some())?;
+    let model = TapeModel::new(run.params)?;
+    let (cfg, settings) = (run.config, run.settings);
     let total = a.transient + a.tangent_transient + a.t_end;
     let pb = progress_bar(a.quiet, total.ceil() as u64);
     let start = Instant::now();
@@ -197,14 +159,7 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
         peel_figures::write_csv(p, a.k, &sp.history).map_err(fig_err)?;
     }
     if a.json {
-        println!(
-            "{}",
-            json!({
-                "exponents": sp.exponents, "stderr": sp.stderr, "trace_mean": sp.trace_mean,
-                "liouville_mismatch": sp.liouville_mismatch, "kaplan_yorke": sp.kaplan_yorke,
-                "t_measured": sp.t_measured, "stats": sp.stats, "wall_s": wall,
-            })
-        );
+        println!("{}", peel::json::lyapunov(&sp, wall));
     } else {
         println!(
             "Lyapunov exponents (1/s), measured over {:.1} s:",

@@ -1,0 +1,26 @@
+//! The JSON objects `peel stability --json` and `peel lyapunov --json` print, which the
+//! Python package's `peel.stability` and `peel.lyapunov` return: one definition of their
+//! keys for both front ends.
+
+use peel_lyapunov::Spectrum;
+use peel_model::Stability;
+use serde_json::{json, Value};
+
+/// `fixed_point` (`alpha`, `omega`, `u`, `v`), `eigenvalues` (`[{"re", "im"}]`), `stable`.
+pub fn stability(st: &Stability) -> Value {
+    let fp = st.fixed_point;
+    json!({
+        "fixed_point": {"alpha": fp[0], "omega": fp[1], "u": fp[2], "v": fp[3]},
+        "eigenvalues": st.eigenvalues,
+        "stable": st.stable,
+    })
+}
+
+/// The spectrum's numbers and the run's wall time (s).
+pub fn lyapunov(sp: &Spectrum, wall_s: f64) -> Value {
+    json!({
+        "exponents": sp.exponents, "stderr": sp.stderr, "trace_mean": sp.trace_mean,
+        "liouville_mismatch": sp.liouville_mismatch, "kaplan_yorke": sp.kaplan_yorke,
+        "t_measured": sp.t_measured, "stats": sp.stats, "wall_s": wall_s,
+    })
+}
