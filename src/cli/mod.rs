@@ -10,6 +10,7 @@ mod cluster;
 mod model;
 mod plot;
 mod point;
+mod shell;
 mod sweep;
 
 use std::any::TypeId;
@@ -24,6 +25,7 @@ pub use plot::{
     DaeArgs, ForceArgs, HistoryArgs, PaperArgs, PhaseArgs, PlotArgs, PlotCommand, SweepPlotArgs,
 };
 pub use point::{non_negative, perturb, positive, ConstArgs, PointArgs, TolArgs};
+pub use shell::{CompletionsArgs, ManArgs, SchemaArgs, SchemaKindArg};
 pub use sweep::{classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
 
 #[derive(Debug, Parser)]
@@ -61,6 +63,12 @@ pub enum Command {
     Slurm(SlurmArgs),
     /// Figures of the paper, for any point or sweep: force, phase, lyapunov-history, dae, diagram, paper.
     Plot(PlotArgs),
+    /// Print the JSON Schema of a sweep definition, classifier settings, a points.jsonl line or summary.json.
+    Schema(SchemaArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(CompletionsArgs),
+    /// Print the man page (roff), or write one page per command with --out DIR.
+    Man(ManArgs),
 }
 
 /// Parses the command line.

@@ -3,6 +3,7 @@
 mod cluster;
 mod model;
 mod plot;
+mod shell;
 mod sweep;
 mod writer;
 
@@ -25,5 +26,8 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Merge(a) => cluster::merge(a),
         Command::Slurm(a) => cluster::slurm(a),
         Command::Plot(a) => plot::run(a),
+        Command::Schema(a) => shell::schema_cmd(a),
+        Command::Completions(a) => shell::completions(a),
+        Command::Man(a) => shell::man(a),
     }
 }

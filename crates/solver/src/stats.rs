@@ -1,7 +1,9 @@
 use serde::{Deserialize, Serialize};
 
 /// Work counters of an integration (diffsol/Hairer style).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 pub struct Stats {
     /// Step attempts (accepted + rejected).
     pub n_steps: u64,

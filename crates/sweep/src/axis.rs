@@ -15,10 +15,14 @@ use crate::SweepError;
 pub const MAX_AXIS_VALUES: u64 = 100_000;
 
 /// `count` values from `from` to `to`, both included.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct Range {
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub from: f64,
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub to: f64,
+    #[schemars(range(min = 1, max = MAX_AXIS_VALUES))]
     pub count: u64,
 }
 
@@ -31,6 +35,27 @@ pub enum Axis {
     Log(Range),
     /// Linearly spaced values.
     Linear(Range),
+}
+
+/// A list of positive values, or `{"log": Range}`, or `{"linear": Range}`.
+impl schemars::JsonSchema for Axis {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Axis".into()
+    }
+
+    fn json_schema(g: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let range = g.subschema_for::<Range>();
+        schemars::json_schema!({
+            "oneOf": [
+                {"type": "array", "minItems": 1, "maxItems": MAX_AXIS_VALUES,
+                 "items": {"type": "number", "exclusiveMinimum": 0}},
+                {"type": "object", "properties": {"log": range}, "required": ["log"],
+                 "additionalProperties": false},
+                {"type": "object", "properties": {"linear": range}, "required": ["linear"],
+                 "additionalProperties": false},
+            ]
+        })
+    }
 }
 
 impl Serialize for Axis {

@@ -1,9 +1,12 @@
 //! The classes a point can get ([`Class`]).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The classes a point can get.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Class {
     /// Steady peeling is the attractor.

@@ -29,6 +29,7 @@
 use std::path::{Path, PathBuf};
 
 use peel_model::Params;
+use schemars::JsonSchema;
 use serde::Serialize;
 use serde_json::Value;
 
@@ -45,7 +46,8 @@ pub const MAX_POINTS: usize = 10_000_000;
 const AXIS_NAMES: [&str; 3] = ["inertia", "mass", "velocity"];
 
 /// The `axes` of a definition.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct Axes {
     /// Moment of inertia of the roll I (kg m²).
     pub inertia: Axis,
@@ -56,11 +58,15 @@ pub struct Axes {
 }
 
 /// A parsed and validated sweep definition.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct SweepDefinition {
+    /// The sweep's name, also its default output directory `results/<name>`.
+    #[schemars(regex(pattern = r"^[A-Za-z0-9_-][A-Za-z0-9_.-]{0,99}$"))]
     pub name: String,
     pub axes: Axes,
     /// The classifier settings, with defaults filled in.
+    #[schemars(schema_with = "crate::schema::settings_schema", default)]
     pub classifier: ClassifierSettings,
     /// The output directory given in the file, if any.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -8,6 +8,7 @@
 //! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
 //!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
 //! - [`summary`]: [`SweepSummary`] (`summary.json`) and [`ClassCounts`].
+//! - [`schema`]: the JSON Schemas of definitions, settings, points lines and summaries.
 //! - [`table`]: the points as flattened, typed columns; [`parquet`] writes them to
 //!   `points.parquet` when a sweep or a merge finishes.
 //! - [`shard`]: a deterministic, cost-balanced partition of a sweep into [`Shard`]s (one per
@@ -36,6 +37,7 @@ pub mod merge;
 pub mod parquet;
 mod result;
 pub mod runner;
+pub mod schema;
 mod settings;
 pub mod shard;
 pub mod store;

@@ -2,12 +2,13 @@
 //! with what went wrong, if anything, as a [`PointError`] (`{"kind", "message"}`).
 
 use peel_solver::Stats;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::{Class, ClassifierSettings, ClassifyError, ErrorKind};
 
 /// One classified point with its evidence. Field names are the `points.jsonl` keys.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PointResult {
     pub inertia: f64,
     pub mass: f64,
@@ -29,6 +30,7 @@ pub struct PointResult {
     pub liouville_mismatch: Option<f64>,
     pub stats: Stats,
     pub wall_s: f64,
+    #[schemars(schema_with = "crate::schema::settings_schema")]
     pub settings: ClassifierSettings,
     pub version: String,
     /// Why the point failed, or what is doubtful about its class.
@@ -51,7 +53,7 @@ impl PointResult {
 ///
 /// Files written before errors had kinds hold the message alone, as a string; it reads
 /// back with the kind its text shows ([`ErrorKind::of_message`]).
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(from = "ErrorRecord")]
 pub struct PointError {
     pub kind: ErrorKind,
@@ -75,7 +77,7 @@ impl std::fmt::Display for PointError {
 }
 
 /// The two shapes an `error` is read from.
-#[derive(Deserialize)]
+#[derive(Deserialize, JsonSchema)]
 #[serde(
     untagged,
     expecting = "`error` must be a string or an object {\"kind\": ..., \"message\": ...}"
@@ -85,7 +87,7 @@ enum ErrorRecord {
     Typed(TypedRecord),
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct TypedRecord {
     kind: ErrorKind,

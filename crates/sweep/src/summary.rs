@@ -9,6 +9,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use schemars::JsonSchema;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
@@ -58,6 +59,32 @@ impl ClassCounts {
     }
 }
 
+/// An object with every class as a key and its count.
+impl JsonSchema for ClassCounts {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "ClassCounts".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let names: Vec<&str> = Class::ALL.iter().map(|c| c.as_str()).collect();
+        let props: serde_json::Map<String, serde_json::Value> = names
+            .iter()
+            .map(|n| {
+                (
+                    n.to_string(),
+                    serde_json::json!({"type": "integer", "minimum": 0}),
+                )
+            })
+            .collect();
+        schemars::json_schema!({
+            "type": "object",
+            "properties": props,
+            "required": names,
+            "additionalProperties": false,
+        })
+    }
+}
+
 impl Serialize for ClassCounts {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut m = s.serialize_map(Some(8))?;
@@ -69,7 +96,7 @@ impl Serialize for ClassCounts {
 }
 
 /// One row of the per-V table.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct VelocityRow {
     pub velocity: f64,
     pub points: usize,
@@ -79,7 +106,7 @@ pub struct VelocityRow {
 }
 
 /// The summary of a sweep, written to `summary.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct SweepSummary {
     pub name: String,
     pub fingerprint: String,
@@ -222,7 +249,7 @@ impl SweepSummary {
 }
 
 /// What a merged `summary.json` adds (its `merge` key).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct MergeInfo {
     /// The `N`s the shards were run with.
     pub shards: Vec<usize>,

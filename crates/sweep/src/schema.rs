@@ -1,0 +1,110 @@
+//! JSON Schemas (draft 2020-12) of the files peel reads and writes, printed by
+//! `peel schema KIND`: a sweep definition, classifier settings, a `points.jsonl` line and
+//! `summary.json`. They are derived from the types (schemars), so they change with them.
+//!
+//! The settings' schema is built from [`ClassifierSettings::default`]'s JSON rather than
+//! derived: each field with the type and the default its default value has, and no other
+//! field allowed (the reader refuses unknown ones). A field added to the settings is in
+//! the schema with no change here.
+
+use schemars::generate::SchemaSettings;
+use schemars::{json_schema, Schema, SchemaGenerator};
+use serde_json::{Map, Value};
+
+use crate::{ClassifierSettings, PointResult, SweepDefinition, SweepSummary};
+
+/// What `peel schema` can print.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SchemaKind {
+    /// A sweep definition file (`peel sweep FILE`).
+    Sweep,
+    /// A classifier settings file (`--settings FILE`, a definition's `classifier`).
+    Settings,
+    /// One line of `points.jsonl` (`peel classify --json`).
+    Point,
+    /// `summary.json`.
+    Summary,
+}
+
+impl SchemaKind {
+    pub const ALL: [SchemaKind; 4] = [
+        SchemaKind::Sweep,
+        SchemaKind::Settings,
+        SchemaKind::Point,
+        SchemaKind::Summary,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SchemaKind::Sweep => "sweep",
+            SchemaKind::Settings => "settings",
+            SchemaKind::Point => "point",
+            SchemaKind::Summary => "summary",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<SchemaKind> {
+        Self::ALL.into_iter().find(|k| k.name() == s)
+    }
+}
+
+/// The schema of `kind`, with a `$id`-free title naming the file it describes.
+pub fn schema(kind: SchemaKind) -> Value {
+    let generator = || SchemaSettings::draft2020_12().into_generator();
+    let (mut s, title) = match kind {
+        SchemaKind::Sweep => (
+            generator().into_root_schema_for::<SweepDefinition>(),
+            "peel sweep definition",
+        ),
+        SchemaKind::Settings => {
+            let mut s = settings_schema(&mut generator());
+            s.insert(
+                "$schema".into(),
+                "https://json-schema.org/draft/2020-12/schema".into(),
+            );
+            (s, "peel classifier settings")
+        }
+        SchemaKind::Point => (
+            generator().into_root_schema_for::<PointResult>(),
+            "peel points.jsonl line",
+        ),
+        SchemaKind::Summary => (
+            generator().into_root_schema_for::<SweepSummary>(),
+            "peel summary.json",
+        ),
+    };
+    s.insert("title".into(), title.into());
+    s.to_value()
+}
+
+/// The schema of [`ClassifierSettings`] (see the module docs); `schema_with` target of
+/// the fields that hold settings.
+pub fn settings_schema(_: &mut SchemaGenerator) -> Schema {
+    let defaults = serde_json::to_value(ClassifierSettings::default()).expect("serialisable");
+    let props: Map<String, Value> = defaults
+        .as_object()
+        .expect("settings are an object")
+        .iter()
+        .map(|(k, v)| {
+            let ty = match v {
+                Value::Number(n) if n.is_u64() => {
+                    serde_json::json!({"type": "integer", "minimum": 0})
+                }
+                Value::Number(n) if n.is_i64() => serde_json::json!({"type": "integer"}),
+                Value::Number(_) => serde_json::json!({"type": "number"}),
+                Value::Bool(_) => serde_json::json!({"type": "boolean"}),
+                Value::String(_) => serde_json::json!({"type": "string"}),
+                _ => serde_json::json!({}),
+            };
+            let mut ty = ty.as_object().cloned().unwrap_or_default();
+            ty.insert("default".into(), v.clone());
+            (k.clone(), Value::Object(ty))
+        })
+        .collect();
+    json_schema!({
+        "type": "object",
+        "description": "Classifier settings: every field optional, missing fields take their defaults.",
+        "properties": props,
+        "additionalProperties": false,
+    })
+}
