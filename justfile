@@ -20,11 +20,21 @@ test-long:
 test-slurm:
     bash tests/slurm/ci.sh
 
+# The GNU parallel test of CI (installs Debian's parallel if missing; root for that).
+test-parallel:
+    bash tests/parallel/ci.sh
+
+# The Python package as CI tests it: venv under target/, pip install ./python, pytest.
+test-python:
+    bash python/ci.sh
+
 # Format and lint as CI expects.
 lint:
     cargo fmt --all -- --check
     cargo clippy --workspace --all-targets -- -D warnings
     cargo clippy --workspace --all-targets --features slurm-test -- -D warnings
+    cargo clippy --workspace --all-targets --features parallel-test -- -D warnings
+    cd python && cargo fmt -- --check && cargo clippy --all-targets -- -D warnings
 
 # Benchmarks; figures go to BENCHMARKS.md by hand, with the machine.
 bench:

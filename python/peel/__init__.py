@@ -158,12 +158,13 @@ def classify(
     settings as a dict or a JSON file (``--settings FILE``); missing fields take their
     defaults."""
     file, text = _file_or_json(settings)
-    return json.loads(
+    record: Dict[str, Any] = json.loads(
         _native.classify(
             float(inertia), float(mass), float(velocity), file, text, "settings",
             float(stiffness), float(radius), float(distance),
         )
     )
+    return record
 
 
 def sweep(

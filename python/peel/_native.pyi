@@ -3,6 +3,7 @@
 # raw float64 bytes, which __init__.py turns into dicts, numpy arrays and DataFrames.
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
+__all__ = ["__version__", "classify", "cli_defaults", "load", "lyapunov", "simulate", "stability", "sweep"]
 __version__: str
 
 def simulate(
