@@ -86,15 +86,15 @@ pub fn sweep(
     out.map_err(Failure::into_err)
 }
 
+/// One column for Python: name, kind, values.
+type Column = (String, String, Py<PyAny>);
+
 /// The points of a results directory as columns `(name, kind, values)` (see
 /// `peel_sweep::table`): `float` as native `f64` bytes (NaN for null), `int`, `bool`,
 /// `text`, `json`, `float_list` as lists (None for null), `null` as the row count; and the
 /// text of `sweep.json`, if there is one.
 #[pyfunction]
-pub fn load(
-    py: Python<'_>,
-    dir: PathBuf,
-) -> PyResult<(Vec<(String, String, Py<PyAny>)>, Option<String>)> {
+pub fn load(py: Python<'_>, dir: PathBuf) -> PyResult<(Vec<Column>, Option<String>)> {
     let points = py
         .detach(|| read_points(&dir.join(POINTS_FILE)))
         .map_err(sweep_error)?;

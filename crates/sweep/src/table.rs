@@ -130,7 +130,7 @@ pub fn columns_of(rows: &[Value]) -> Vec<Column> {
                 prefix.push('.');
             }
             prefix.push_str(part);
-            if paths.get(&prefix).is_some_and(|k| is_empty(k)) {
+            if paths.get(&prefix).is_some_and(is_empty) {
                 paths.remove(&prefix);
             }
         }
