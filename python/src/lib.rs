@@ -53,9 +53,10 @@ impl Failure {
     }
 }
 
-impl From<peel_sweep::SweepError> for Failure {
-    fn from(e: peel_sweep::SweepError) -> Self {
-        if e.is_usage() {
+impl Failure {
+    /// The user's error or a failure, as the libraries tell them apart.
+    fn classed(usage: bool, e: impl std::fmt::Display) -> Failure {
+        if usage {
             Failure::Value(e.to_string())
         } else {
             Failure::Runtime(e.to_string())
@@ -63,13 +64,15 @@ impl From<peel_sweep::SweepError> for Failure {
     }
 }
 
+impl From<peel_sweep::SweepError> for Failure {
+    fn from(e: peel_sweep::SweepError) -> Self {
+        Failure::classed(e.is_usage(), e)
+    }
+}
+
 impl From<peel_figures::FigureError> for Failure {
     fn from(e: peel_figures::FigureError) -> Self {
-        if e.is_usage() {
-            Failure::Value(e.to_string())
-        } else {
-            Failure::Runtime(e.to_string())
-        }
+        Failure::classed(e.is_usage(), e)
     }
 }
 

@@ -12,7 +12,7 @@ use peel::cli::{
 };
 use peel_lyapunov::{spectrum, LyapunovError};
 use peel_model::dae_study::sample_run;
-use peel_model::TapeModel;
+use peel_model::{Params, TapeModel};
 use peel_sweep::ClassifierSettings;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
@@ -31,6 +31,11 @@ fn point(inertia: f64, mass: f64, velocity: f64, constants: (f64, f64, f64)) -> 
             distance: constants.2,
         },
     }
+}
+
+/// The validated parameters, as `peel` checks `-I -m -V` and the constants.
+fn params(i: f64, m: f64, v: f64, constants: (f64, f64, f64)) -> PyResult<Params> {
+    point(i, m, v, constants).params().map_err(value_error)
 }
 
 /// The trajectory's columns `t, alpha, omega, u, v, F` as native `f64` bytes, and the run's
@@ -122,9 +127,7 @@ pub fn stability(
     radius: f64,
     distance: f64,
 ) -> PyResult<String> {
-    let params = point(inertia, mass, velocity, (stiffness, radius, distance))
-        .params()
-        .map_err(value_error)?;
+    let params = params(inertia, mass, velocity, (stiffness, radius, distance))?;
     let model = TapeModel::new(params).map_err(value_error)?;
     let st = model.stability().map_err(runtime_error)?;
     Ok(peel::json::stability(&st).to_string())
@@ -218,9 +221,7 @@ pub fn classify(
     radius: f64,
     distance: f64,
 ) -> PyResult<String> {
-    let params = point(inertia, mass, velocity, (stiffness, radius, distance))
-        .params()
-        .map_err(value_error)?;
+    let params = params(inertia, mass, velocity, (stiffness, radius, distance))?;
     let settings = match settings_json {
         Some(text) => ClassifierSettings::from_json_str(&text, &origin).map_err(value_error)?,
         None => classifier_settings(settings_file.as_deref()).map_err(value_error)?,

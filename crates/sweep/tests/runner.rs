@@ -1,17 +1,18 @@
 //! The sweep runner with injected classifiers: resume, torn lines, changed definitions,
-//! failures and panics, and independence from the thread count.
+//! failures and panics, independence from the thread count, and a run stopped through its
+//! cancel flag.
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Duration;
 
 use peel_model::Params;
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE, SUMMARY_FILE};
 use peel_sweep::{
-    run_with, Class, ClassifierSettings, ErrorKind, PointError, PointResult, Progress, RunOptions,
-    SweepDefinition, SweepError,
+    run_until, run_with, Class, ClassifierSettings, ErrorKind, PointError, PointResult, Progress,
+    RunOptions, SweepDefinition, SweepError,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -481,4 +482,48 @@ fn errors_are_recorded_by_kind_and_old_string_errors_still_read() {
         .unwrap_err()
         .to_string()
         .contains("a string or an object"));
+}
+
+#[test]
+fn a_cancelled_run_stops_keeps_its_points_and_resumes() {
+    // run_until, as a front end's Ctrl-C uses it: Interrupted after the points in flight,
+    // every finished point kept, and a rerun resumes to the uninterrupted run's file.
+    let d = def(DEF);
+    let full = tmp("cancel-full");
+    run_with(&d, &opts(&full, 2), fake, quiet).unwrap();
+    let dir = tmp("cancelled");
+    let cancel = AtomicBool::new(false);
+    // The flag goes up after the fifth point, from the progress hook; one thread, so no
+    // other point is in flight then.
+    let stop_after_5 = |p: &Progress<'_>| {
+        if p.done == 5 {
+            cancel.store(true, Ordering::Relaxed);
+        }
+    };
+    let err = run_until(&d, &opts(&dir, 1), fake, stop_after_5, &cancel).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            SweepError::Interrupted {
+                done: 5,
+                total: 27,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    assert!(
+        err.to_string()
+            .ends_with("5 of 27 points done; rerun to resume"),
+        "{err}"
+    );
+    assert!(!err.is_usage());
+    assert_eq!(read_points(&dir.join(POINTS_FILE)).unwrap().len(), 5);
+    assert!(
+        !dir.join(SUMMARY_FILE).exists(),
+        "no summary for a stopped run"
+    );
+    let summary = run_with(&d, &opts(&dir, 2), fake, quiet).unwrap();
+    assert_eq!((summary.resumed, summary.computed), (5, 22));
+    assert_eq!(without_timing(&dir), without_timing(&full));
 }
