@@ -66,7 +66,7 @@ pub struct SweepDefinition {
     pub name: String,
     pub axes: Axes,
     /// The classifier settings, with defaults filled in.
-    #[schemars(schema_with = "crate::schema::settings_schema", default)]
+    #[schemars(schema_with = "crate::result::settings_schema", default)]
     pub classifier: ClassifierSettings,
     /// The output directory given in the file, if any.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -21,7 +21,9 @@
 //! then `result` (which shares `ClassifierSettings` with `classify`, the one pair that
 //! use each other); `definition` uses its `axis` and `settings` readers (and their
 //! `fields` helpers); `store` the definition, results and summary; `shard` the store;
-//! `merge` the shards, the store and the `lock`; `runner` all of them.
+//! `merge` the shards, the store and the `lock`; `runner` all of them. `table` uses the
+//! results; `parquet` the table and the store; `schema` the definition, results and
+//! summary (the settings' schema is `result`'s, beside the settings every record holds).
 //!
 //! Nothing here draws: the phase diagram of a results directory is `peel-figures`' job,
 //! called by the front end after [`run()`] or [`merge()`].

@@ -2,8 +2,9 @@
 //! with what went wrong, if anything, as a [`PointError`] (`{"kind", "message"}`).
 
 use peel_solver::Stats;
-use schemars::JsonSchema;
+use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
 use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
 
 use crate::{Class, ClassifierSettings, ClassifyError, ErrorKind};
 
@@ -30,7 +31,7 @@ pub struct PointResult {
     pub liouville_mismatch: Option<f64>,
     pub stats: Stats,
     pub wall_s: f64,
-    #[schemars(schema_with = "crate::schema::settings_schema")]
+    #[schemars(schema_with = "settings_schema")]
     pub settings: ClassifierSettings,
     pub version: String,
     /// Why the point failed, or what is doubtful about its class.
@@ -104,4 +105,38 @@ impl From<ErrorRecord> for PointError {
             ErrorRecord::Typed(TypedRecord { kind, message }) => PointError { kind, message },
         }
     }
+}
+
+/// The JSON Schema of a settings object, built from [`ClassifierSettings::default`]'s JSON:
+/// each field with the type and the default its default value has, no other field allowed
+/// (the reader refuses unknown ones), so a new setting is in the schema by itself. The
+/// `schema_with` of the fields that hold settings, and `peel schema settings`.
+pub fn settings_schema(_: &mut SchemaGenerator) -> Schema {
+    let defaults = serde_json::to_value(ClassifierSettings::default()).expect("serialisable");
+    let props: Map<String, Value> = defaults
+        .as_object()
+        .expect("settings are an object")
+        .iter()
+        .map(|(k, v)| {
+            let ty = match v {
+                Value::Number(n) if n.is_u64() => {
+                    serde_json::json!({"type": "integer", "minimum": 0})
+                }
+                Value::Number(n) if n.is_i64() => serde_json::json!({"type": "integer"}),
+                Value::Number(_) => serde_json::json!({"type": "number"}),
+                Value::Bool(_) => serde_json::json!({"type": "boolean"}),
+                Value::String(_) => serde_json::json!({"type": "string"}),
+                _ => serde_json::json!({}),
+            };
+            let mut ty = ty.as_object().cloned().unwrap_or_default();
+            ty.insert("default".into(), v.clone());
+            (k.clone(), Value::Object(ty))
+        })
+        .collect();
+    json_schema!({
+        "type": "object",
+        "description": "Classifier settings: every field optional, missing fields take their defaults.",
+        "properties": props,
+        "additionalProperties": false,
+    })
 }

@@ -2,16 +2,16 @@
 //! `peel schema KIND`: a sweep definition, classifier settings, a `points.jsonl` line and
 //! `summary.json`. They are derived from the types (schemars), so they change with them.
 //!
-//! The settings' schema is built from [`ClassifierSettings::default`]'s JSON rather than
-//! derived: each field with the type and the default its default value has, and no other
-//! field allowed (the reader refuses unknown ones). A field added to the settings is in
-//! the schema with no change here.
+//! The settings' schema is built from the default settings' JSON rather than derived
+//! (`result::settings_schema`): each field with the type and the default its default
+//! value has, and no other field allowed (the reader refuses unknown ones). A field added
+//! to the settings is in the schema with no change here.
 
 use schemars::generate::SchemaSettings;
-use schemars::{json_schema, Schema, SchemaGenerator};
-use serde_json::{Map, Value};
+use serde_json::Value;
 
-use crate::{ClassifierSettings, PointResult, SweepDefinition, SweepSummary};
+use crate::result::settings_schema;
+use crate::{PointResult, SweepDefinition, SweepSummary};
 
 /// What `peel schema` can print.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,36 +75,4 @@ pub fn schema(kind: SchemaKind) -> Value {
     };
     s.insert("title".into(), title.into());
     s.to_value()
-}
-
-/// The schema of [`ClassifierSettings`] (see the module docs); `schema_with` target of
-/// the fields that hold settings.
-pub fn settings_schema(_: &mut SchemaGenerator) -> Schema {
-    let defaults = serde_json::to_value(ClassifierSettings::default()).expect("serialisable");
-    let props: Map<String, Value> = defaults
-        .as_object()
-        .expect("settings are an object")
-        .iter()
-        .map(|(k, v)| {
-            let ty = match v {
-                Value::Number(n) if n.is_u64() => {
-                    serde_json::json!({"type": "integer", "minimum": 0})
-                }
-                Value::Number(n) if n.is_i64() => serde_json::json!({"type": "integer"}),
-                Value::Number(_) => serde_json::json!({"type": "number"}),
-                Value::Bool(_) => serde_json::json!({"type": "boolean"}),
-                Value::String(_) => serde_json::json!({"type": "string"}),
-                _ => serde_json::json!({}),
-            };
-            let mut ty = ty.as_object().cloned().unwrap_or_default();
-            ty.insert("default".into(), v.clone());
-            (k.clone(), Value::Object(ty))
-        })
-        .collect();
-    json_schema!({
-        "type": "object",
-        "description": "Classifier settings: every field optional, missing fields take their defaults.",
-        "properties": props,
-        "additionalProperties": false,
-    })
 }
