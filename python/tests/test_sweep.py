@@ -70,7 +70,8 @@ def test_load_committed_results_generically():
     expected = set()
     for r in lines:
         for k, v in flatten(r).items():
-            if isinstance(v, list) and all(isinstance(x, (int, float)) for x in v):
+            # A list of numbers (bool is an int to Python, not a number to JSON).
+            if isinstance(v, list) and all(type(x) in (int, float) for x in v):
                 expected |= {f"{k}.{j + 1}" for j in range(len(v))}
             else:
                 expected.add(k)
