@@ -4,6 +4,7 @@ mod cluster;
 mod fake;
 mod model;
 mod plot;
+mod shell;
 mod submit;
 mod sweep;
 mod writer;
@@ -27,5 +28,8 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Merge(a) => cluster::merge(a),
         Command::Slurm(a) => cluster::slurm(a),
         Command::Plot(a) => plot::run(a),
+        Command::Schema(a) => shell::schema_cmd(a),
+        Command::Completions(a) => shell::completions(a),
+        Command::Man(a) => shell::man(a),
     }
 }

@@ -23,10 +23,11 @@ use crate::monodromy::{monodromy, Monodromy};
 use crate::LyapunovError;
 use peel_solver::events::Direction;
 use peel_solver::{Config, JacobianDerivative, Stats};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The Liouville check of a monodromy matrix (module docs).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct FloquetLiouville {
     /// `⟨trace J⟩` over the period (1/s).
     pub trace_mean: f64,

@@ -19,10 +19,11 @@
 //! the spectrum puts the exact flow direction in the first column instead of measuring its
 //! exponent ([`crate::ZeroMode::Exact`]).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The flow-direction defect of a run (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct FlowDefect {
     /// `Σ d_n / T` (1/s), signed: negative where the tangent map contracts the flow direction.
     pub rate: f64,

@@ -19,6 +19,7 @@
 
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -49,7 +50,7 @@ impl std::fmt::Debug for Welch {
 }
 
 /// What the spectrum says.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct SpectrumSummary {
     /// `B` of the module docs.
     pub broadband_fraction: f64,

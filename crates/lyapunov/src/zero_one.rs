@@ -22,10 +22,11 @@
 
 use rustfft::num_complex::Complex64;
 use rustfft::FftPlanner;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The outcome of the test.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct ZeroOne {
     /// Median of `K_c` over the frequencies.
     pub k: f64,

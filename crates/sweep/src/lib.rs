@@ -11,6 +11,9 @@
 //! - [`refine`]: refined sweeps, level by level where the classes change: the lattice of
 //!   points, the [`refine::Plan`] of levels from the results, the split rule
 //!   ([`refine::same_region`]).
+//! - [`schema`]: the JSON Schemas of definitions, settings, points lines and summaries.
+//! - [`table`]: the points as flattened, typed columns; [`parquet`] writes them to
+//!   `points.parquet` when a sweep or a merge finishes.
 //! - [`shard`]: a deterministic, cost-balanced partition of a sweep into [`Shard`]s (one per
 //!   machine or Slurm array task), and [`merge()`] of their results ([`MergeReport`]).
 //! - [`SweepError`]: what reading, running and writing a sweep can meet;
@@ -23,7 +26,9 @@
 //! `fields` helpers) and the `refine` object's reader; `refine`'s lattice, rule and plan
 //! use the definition and results, `summary` the plan's summary; `store` the definition,
 //! results and summary; `shard` the store; `refine`'s step the store and the shards;
-//! `merge` the shards, the store, the plan and the `lock`; `runner` all of them.
+//! `merge` the shards, the store, the plan and the `lock`; `runner` all of them. `table` uses the
+//! results; `parquet` the table and the store; `schema` the definition, results and
+//! summary (the settings' schema is `result`'s, beside the settings every record holds).
 //!
 //! Nothing here draws: the phase diagram of a results directory is `peel-figures`' job,
 //! called by the front end after [`run()`] or [`merge()`].
@@ -36,13 +41,16 @@ mod error;
 mod fields;
 mod lock;
 pub mod merge;
+pub mod parquet;
 pub mod refine;
 mod result;
 pub mod runner;
+pub mod schema;
 mod settings;
 pub mod shard;
 pub mod store;
 pub mod summary;
+pub mod table;
 
 pub use class::Class;
 pub use classify::{classify, ClassifierSettings};
@@ -50,6 +58,6 @@ pub use definition::{Axes, Axis, Range, SweepDefinition};
 pub use error::{ClassifyError, ErrorKind, SweepError};
 pub use merge::{merge, MergeReport};
 pub use result::{ExponentKind, PointError, PointResult};
-pub use runner::{run, run_with, Progress, RunOptions};
+pub use runner::{run, run_until, run_with, Progress, RunOptions};
 pub use shard::Shard;
 pub use summary::{ClassCounts, SweepSummary};

@@ -4,13 +4,14 @@
 use peel_lyapunov::FlowDefect;
 use peel_model::Params;
 use peel_solver::Stats;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::classify::Evidence;
 use crate::{Class, ClassifierSettings, ClassifyError, ErrorKind};
 
 /// What an entry of `exponents` is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ExponentKind {
     /// The flow's zero, exact by construction (the QR's first column is the flow direction;
@@ -28,7 +29,7 @@ pub enum ExponentKind {
 }
 
 /// One classified point with its evidence. Field names are the `points.jsonl` keys.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PointResult {
     pub inertia: f64,
     pub mass: f64,
@@ -111,7 +112,7 @@ impl PointResult {
 ///
 /// Files written before errors had kinds hold the message alone, as a string; it reads
 /// back with the kind its text shows ([`ErrorKind::of_message`]).
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(from = "ErrorRecord")]
 pub struct PointError {
     pub kind: ErrorKind,
@@ -135,7 +136,7 @@ impl std::fmt::Display for PointError {
 }
 
 /// The two shapes an `error` is read from.
-#[derive(Deserialize)]
+#[derive(Deserialize, JsonSchema)]
 #[serde(
     untagged,
     expecting = "`error` must be a string or an object {\"kind\": ..., \"message\": ...}"
@@ -145,7 +146,7 @@ enum ErrorRecord {
     Typed(TypedRecord),
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct TypedRecord {
     kind: ErrorKind,

@@ -29,6 +29,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -130,6 +131,24 @@ where
     F: Fn(&Params) -> PointResult + Sync,
     P: Fn(&Progress<'_>) + Sync,
 {
+    run_until(def, opts, classify_fn, progress, &AtomicBool::new(false))
+}
+
+/// [`run_with`] that stops when `cancel` becomes true (a front end's Ctrl-C): no point starts
+/// after that, the points in flight finish and are recorded, and the run returns
+/// [`SweepError::Interrupted`] without sorting the points file or writing the summary, so
+/// that rerunning resumes it like a killed run.
+pub fn run_until<F, P>(
+    def: &SweepDefinition,
+    opts: &RunOptions,
+    classify_fn: F,
+    progress: P,
+    cancel: &AtomicBool,
+) -> Result<SweepSummary, SweepError>
+where
+    F: Fn(&Params) -> PointResult + Sync,
+    P: Fn(&Progress<'_>) + Sync,
+{
     let start = Instant::now();
     let prepared = prepare(def, opts)?;
     let job = Job {
@@ -138,6 +157,7 @@ where
         prepared: &prepared,
         classify_fn: &classify_fn,
         progress: &progress,
+        cancel,
     };
     let (ran, refine) = match def.refine {
         None => (job.run(&prepared.all, None, None, true)?, None),
@@ -169,13 +189,15 @@ where
 }
 
 /// What a run needs to classify a batch of points: the definition, the options, the
-/// prepared directory, the classifier and the progress callback.
+/// prepared directory, the classifier, the progress callback and the stop flag.
 struct Job<'a, F, P> {
     def: &'a SweepDefinition,
     opts: &'a RunOptions,
     prepared: &'a Prepared,
     classify_fn: &'a F,
     progress: &'a P,
+    /// Set by a front end to stop the run (no new point starts).
+    cancel: &'a AtomicBool,
 }
 
 impl<F, P> Job<'_, F, P>
@@ -221,6 +243,7 @@ where
             &self.def.classifier,
             self.classify_fn,
             self.progress,
+            self.cancel,
         )?;
         Ok(Batch {
             results,
@@ -367,6 +390,7 @@ fn classify_pending<F, P>(
     settings: &ClassifierSettings,
     classify_fn: &F,
     progress: &P,
+    cancel: &AtomicBool,
 ) -> Result<(Vec<PointResult>, usize), SweepError>
 where
     F: Fn(&Params) -> PointResult + Sync,
@@ -386,6 +410,16 @@ where
     // A failure stops the run; the error itself is kept in the state.
     let _ = pool.install(|| {
         pending.iter().par_bridge().try_for_each(|&p| {
+            if cancel.load(Ordering::Relaxed) {
+                let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
+                let (done, total) = (g.results.len(), g.total);
+                g.error.get_or_insert(SweepError::Interrupted {
+                    path: path.clone(),
+                    done,
+                    total,
+                });
+                return Err(());
+            }
             let r = run_point(p, settings, classify_fn);
             let line = store::record_line(&r, &path);
             let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
@@ -411,6 +445,9 @@ fn finish(
     mut results: Vec<PointResult>,
 ) -> Result<SweepSummary, SweepError> {
     store::write_sorted_points(&prepared.points_path, &mut results)?;
+    if opts.shard.is_none() {
+        crate::parquet::write_parquet(&opts.out_dir, &results)?;
+    }
     let mut summary = SweepSummary::from_points(&def.name, &def.fingerprint(), &results);
     summary.out_dir = opts.out_dir.clone();
     summary.moved_aside = prepared.moved_aside.clone();

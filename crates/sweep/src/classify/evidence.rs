@@ -4,13 +4,14 @@
 use peel_lyapunov::psd::SpectrumSummary;
 use peel_lyapunov::zero_one::ZeroOne;
 use peel_lyapunov::{FloquetLiouville, FlowDefect};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::windows::Trend;
 use crate::Class;
 
 /// Everything the stages found; a stage that did not run leaves its entry out.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(default)]
 pub struct Evidence {
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -38,7 +39,7 @@ impl Evidence {
 }
 
 /// Linear stability and the decay of the perturbation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct StabilityEvidence {
     /// All eigenvalues of the Jacobian at the fixed point have negative real parts.
     pub stable: bool,
@@ -56,7 +57,7 @@ pub struct StabilityEvidence {
 }
 
 /// The transient: windows and the trend test.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct TransientEvidence {
     /// Window length (s) and the windows completed.
     pub window_s: f64,
@@ -71,7 +72,7 @@ pub struct TransientEvidence {
 }
 
 /// A period in the section and the Floquet analysis of the cycle.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PeriodEvidence {
     /// Period in crossings, distinct section points of one period, period (s).
     pub crossings: usize,
@@ -93,7 +94,7 @@ pub struct PeriodEvidence {
 }
 
 /// One look of the sequential test at a horizon.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Look {
     /// The horizon (s) and the measured time of the block boundary it was taken at.
     pub horizon: f64,
@@ -110,7 +111,7 @@ pub struct Look {
 }
 
 /// The Lyapunov exponents and how they decided.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct ExponentEvidence {
     /// The flow's zero is exact (the first tangent column is `f`); the non-trivial columns.
     pub zero: String,
@@ -128,7 +129,7 @@ pub struct ExponentEvidence {
 }
 
 /// What an indicator says.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Indication {
     Chaotic,
@@ -137,14 +138,14 @@ pub enum Indication {
 }
 
 /// A second indicator's numbers and what they indicate.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct IndicatorEvidence<T> {
     pub value: T,
     pub indicates: Indication,
 }
 
 /// The re-check at tighter tolerances.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct RecheckEvidence {
     pub rtol: f64,
     pub tangent_tol: f64,

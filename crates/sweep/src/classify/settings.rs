@@ -1,11 +1,12 @@
 //! [`ClassifierSettings`]: every threshold the classifier uses, recorded with each verdict.
 
 use peel_solver::Config;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Every threshold the classifier uses; recorded with each verdict. The stages that use each
 /// group are described in the module docs of `classify`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ClassifierSettings {
     /// State tolerances of the integrator.

@@ -15,6 +15,7 @@
 //! accelerates (a line's residuals would take the acceleration for noise), and a chaotic
 //! attractor's window-to-window noise is not taken for a trend.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::student_t::critical_value;
@@ -48,7 +49,7 @@ pub struct WindowStats {
 }
 
 /// The trend test's result over some windows.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Trend {
     pub stationary: bool,
     /// The statistic whose drift is largest against what is allowed, with that drift and

@@ -18,6 +18,7 @@
 use std::collections::{BTreeSet, HashMap};
 
 use peel_model::Params;
+use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::lattice::{Cell, Key, Lattice, Node};
@@ -67,7 +68,7 @@ pub fn record_key(r: &PointResult) -> Key {
 }
 
 /// Why a plan has no level after its last.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Stop {
     /// Some point of the last level has no result yet; the next level depends on it.
@@ -81,7 +82,7 @@ pub enum Stop {
 }
 
 /// What `summary.json` says of a refined sweep (its `refine` key).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct RefineSummary {
     /// The levels of the definition (after the coarse grid, level 0).
     pub levels: u32,

@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use schemars::JsonSchema;
 use serde::Serialize;
 use serde_json::Value;
 
@@ -22,7 +23,7 @@ const MIN_RELATIVE_STEP: f64 = 1e-9;
 
 /// How a sweep is refined where the classes change: `{"axes": ["inertia", "mass"],
 /// "levels": L, "max_points": N}`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct Refine {
     /// The refined axes: always `["inertia", "mass"]` (the I–m plane, in log coordinates).
     pub axes: Vec<String>,
