@@ -156,6 +156,10 @@ impl ClassifierSettings {
             .with_atol(self.atol)
             .with_tangent_tol(self.tangent_tol, self.tangent_tol)
             .with_tangent_growth_cap(self.tangent_growth_cap)
+            // The horizons and `wall_budget_s` bound the work; the solver's own step cap
+            // (1e9) would end a long measurement at a tight tolerance early: at rtol 1e-9,
+            // (1e-3, 1e-4, 1) takes 2.3e5 steps per second and reaches it at 4300 s.
+            .with_max_steps(u64::MAX)
     }
 
     /// The decision horizons: `lyap_min_s`, doubling, up to and including `lyap_max_s`.
