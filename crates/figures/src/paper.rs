@@ -47,7 +47,9 @@ impl PaperPlan {
                 fig2: (0.2, 2.0, 3.0),
                 fig2_points: 15_000,
                 fig3: (100.0, 130.0, [3.0, 3.0]),
-                fig4: (20.0, 25.0, [0.1, 0.5]),
+                // (1e-2, 1e-4, 4) spirals out for about 260 s before it reaches its attractor
+                // (results/paper/REPRODUCTION.md, claim 3), so Fig. 4 starts at 400 s.
+                fig4: (400.0, 405.0, [0.5, 0.5]),
                 fig3e: (100.0, 1000.0, 1.0),
                 max_points: Sampling::MAX_POINTS,
             }
