@@ -9,11 +9,13 @@ test:
     cargo test --workspace --profile ci
     cargo run --profile ci --quiet -- check
 
-# Long convergence runs kept out of CI (#[ignore]d; crates/lyapunov/tests/long_convergence.rs):
-# the Lorenz spectrum and the tape's λ1 against published values. About 5 minutes on 2 cores;
-# no cluster needed (the Slurm test is not built without its feature).
+# Long runs kept out of CI (#[ignore]d): the Lorenz spectrum and the tape's λ1 against
+# published values (crates/lyapunov/tests/long_convergence.rs) and the classifier's full run
+# at (1e-2, 1e-4, 4) (crates/sweep/tests/classify.rs). About 8 minutes on 2 cores; no cluster
+# needed (the Slurm test is not built without its feature). The hour-long horizon check has
+# its own recipe, test-horizon.
 test-long:
-    cargo test --workspace --profile ci -- --ignored --nocapture
+    cargo test --workspace --profile ci -- --ignored --nocapture --skip doubling_the_longest_measurement
 
 # The Slurm test of CI (as root: installs Slurm and munge, starts a throw-away cluster, runs
 # tests/slurm.rs with the feature slurm-test).
@@ -65,3 +67,8 @@ paper-figures:
 # writes target/peers/results.json and the "Peers" section of BENCHMARKS.md. About 8 min.
 bench-peers:
     bash bench/peers/run.sh
+
+# For the non-periodic points of results/paper-fig5: doubling `lyap_max_s` changes no verdict
+# (an hour or more on 2 cores; prints both verdicts of each point).
+test-horizon:
+    cargo test --profile ci -p peel-sweep --test horizon -- --ignored --nocapture
