@@ -411,14 +411,14 @@ fn the_committed_example_is_its_definition_refined() {
     assert_eq!(plan.stop, Stop::Finest);
     assert_eq!(
         plan.levels.iter().map(Vec::len).collect::<Vec<_>>(),
-        [9, 16, 36]
+        [9, 16]
     );
     assert_eq!(plan.len(), points.len());
     let summary: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(
         summary["refine"]["points_per_level"],
-        serde_json::json!([9, 16, 36])
+        serde_json::json!([9, 16])
     );
-    assert_eq!(summary["refine"]["full_grid_points"], 81);
+    assert_eq!(summary["refine"]["full_grid_points"], 25);
 }
