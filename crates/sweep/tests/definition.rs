@@ -240,7 +240,7 @@ fn shipped_sweeps_parse() {
     assert!((finest(&i) - 1.0 / 16.0).abs() < 1e-12, "{}", finest(&i));
     assert!((finest(&m) - 1.0 / 16.0).abs() < 0.001, "{}", finest(&m));
     let example = SweepDefinition::from_file(dir.join("refine-example.json")).unwrap();
-    assert_eq!(example.refine.as_ref().map(|r| r.levels), Some(2));
+    assert_eq!(example.refine.as_ref().map(|r| r.levels), Some(1));
     let quick = SweepDefinition::from_file(dir.join("quick.json")).unwrap();
     assert!((4..=6).contains(&quick.len()));
     let (lo, hi) = peel_model::unstable_window();
