@@ -88,9 +88,12 @@ def test_load_committed_results_generically():
 
 
 def _same(a, b):
-    """Equal, with NaN/None as null and lists element-wise."""
+    """Equal, with NaN/None as null, lists element-wise, and a column of no single type
+    (e.g. the evidence's list of sentences) read back from its JSON text."""
     if b is None:
         return a is None or (isinstance(a, float) and math.isnan(a))
+    if isinstance(a, str) and isinstance(b, (list, dict)):
+        return json.loads(a) == b
     if isinstance(b, list):
         return list(a) == b
     return a == b
