@@ -55,6 +55,10 @@
         break;
       case "fixed_point": el("rect", Object.assign({ x: x - 0.8 * r, y: y - 0.8 * r, width: 1.6 * r, height: 1.6 * r }, stroke), g); break;
       case "quasi_periodic": el("polygon", Object.assign({ points: `${x},${y - r} ${x + r},${y + 0.75 * r} ${x - r},${y + 0.75 * r}` }, stroke), g); break;
+      case "multistable":
+        el("circle", Object.assign({ cx: x, cy: y, r }, stroke), g);
+        el("circle", Object.assign({ cx: x, cy: y, r: 1.5 * r }, stroke), g);
+        break;
       case "undecided": el("polygon", Object.assign({ points: `${x},${y - r} ${x + r},${y} ${x},${y + r} ${x - r},${y}` }, stroke), g); break;
       default: el("rect", { x: x - 0.75 * r, y: y - 0.75 * r, width: 1.5 * r, height: 1.5 * r, fill: col }, g);
     }
@@ -112,6 +116,13 @@
     }
     if (typeof p.period === "number") lines.push(`period: ${num(p.period)} s`);
     if (typeof p.t_transient === "number") lines.push(`transient: ${num(p.t_transient)} s`);
+    if (p.class === "multistable" && Array.isArray(p.attractors)) {
+      p.attractors.forEach((a, j) => {
+        const ex = Array.isArray(a.exponents) && a.exponents.length ? `, λ = ${a.exponents.map(x => x.toExponential(3)).join(", ")}` : "";
+        const per = typeof a.period === "number" ? `, T = ${num(a.period)} s` : "";
+        lines.push(`attractor ${j + 1}: ${classes[a.class] ? classes[a.class].label : a.class}${ex}${per} (from ${a.starts.join(", ")})`);
+      });
+    }
     if (p.error) lines.push(`error (${p.error.kind || "?"}): ${p.error.message || p.error}`);
     return lines;
   }

@@ -20,6 +20,8 @@ pub enum Class {
     /// A positive exponent inside the marginal band.
     MarginallyChaotic,
     Chaotic,
+    /// Runs from different starts reached different attractors (listed in `attractors`).
+    Multistable,
     /// The evidence did not settle within the budget.
     Undecided,
     /// The integration failed; see `error`.
@@ -27,13 +29,14 @@ pub enum Class {
 }
 
 impl Class {
-    pub const ALL: [Class; 8] = [
+    pub const ALL: [Class; 9] = [
         Class::FixedPoint,
         Class::Periodic,
         Class::LongPeriodic,
         Class::QuasiPeriodic,
         Class::MarginallyChaotic,
         Class::Chaotic,
+        Class::Multistable,
         Class::Undecided,
         Class::Failed,
     ];
@@ -46,6 +49,7 @@ impl Class {
             Class::QuasiPeriodic => "quasi_periodic",
             Class::MarginallyChaotic => "marginally_chaotic",
             Class::Chaotic => "chaotic",
+            Class::Multistable => "multistable",
             Class::Undecided => "undecided",
             Class::Failed => "failed",
         }

@@ -1,6 +1,8 @@
 //! # peel-sweep: classify (I, m, V) points and sweep the I–m plane in parallel
 //!
 //! - [`classify()`]: one point → [`PointResult`] with its [`Class`] and evidence.
+//! - [`continuation`]: walking one parameter up and down, each point seeded by the last
+//!   one's final state ([`classify::classify_seeded`]).
 //! - [`definition`]: [`SweepDefinition`], read from a JSON file; its points and fingerprint.
 //!   [`ClassifierSettings::from_file`] reads a classifier settings file the same way.
 //! - [`store`]: the results directory (`sweep.json`, the points files, atomic rewrites,
@@ -36,6 +38,7 @@
 mod axis;
 mod class;
 pub mod classify;
+pub mod continuation;
 pub mod definition;
 mod error;
 mod fields;

@@ -7,7 +7,7 @@ use peel_solver::Stats;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::classify::Evidence;
+use crate::classify::{Evidence, Fingerprint, StartKind};
 use crate::{Class, ClassifierSettings, ClassifyError, ErrorKind};
 
 /// What an entry of `exponents` is.
@@ -59,6 +59,15 @@ pub struct PointResult {
     /// where the flow-direction defect asked for it).
     #[serde(default)]
     pub measured_rtol: Option<f64>,
+    /// Every attractor the runs from the settings' `starts` (and a continuation's seed)
+    /// reached, in the order found; the first is the one the fields above describe. More
+    /// than one makes the class `multistable`.
+    #[serde(default)]
+    pub attractors: Vec<Attractor>,
+    /// Where the first start's run stood when its attractor counted as reached: the seed of
+    /// the next point of a continuation.
+    #[serde(default)]
+    pub final_state: Option<[f64; 4]>,
     /// What each stage of the classifier found and how it decided.
     #[serde(default)]
     pub evidence: Evidence,
@@ -88,6 +97,8 @@ impl PointResult {
             liouville_mismatch: None,
             flow_tangent_defect: None,
             measured_rtol: None,
+            attractors: vec![],
+            final_state: None,
             evidence: Evidence::default(),
             stats: Stats::default(),
             wall_s: 0.0,
@@ -103,6 +114,54 @@ impl PointResult {
         PointResult {
             wall_s: 0.0,
             ..self.clone()
+        }
+    }
+}
+
+/// One attractor of a point: its class and exponents, the starts that reached it and its
+/// fingerprint (what told it apart from the others).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Attractor {
+    pub class: Class,
+    pub exponents: Vec<f64>,
+    pub stderr: Vec<f64>,
+    pub exponent_kinds: Vec<ExponentKind>,
+    pub period: Option<f64>,
+    pub section_points: Option<usize>,
+    pub t_transient: f64,
+    /// The starts whose runs reached it.
+    pub starts: Vec<StartKind>,
+    /// Where the first of them stood when the attractor counted as reached.
+    pub final_state: [f64; 4],
+    pub fingerprint: Fingerprint,
+    /// The chain of evidence of its classification (empty for the first attractor, whose
+    /// chain is the point's `evidence`).
+    #[serde(default)]
+    pub chain: Vec<String>,
+    pub error: Option<PointError>,
+}
+
+impl Attractor {
+    /// The attractor a classified run describes, reached from `start` at `final_state`.
+    pub(crate) fn of(
+        r: &PointResult,
+        start: StartKind,
+        final_state: [f64; 4],
+        fingerprint: Fingerprint,
+    ) -> Attractor {
+        Attractor {
+            class: r.class,
+            exponents: r.exponents.clone(),
+            stderr: r.stderr.clone(),
+            exponent_kinds: r.exponent_kinds.clone(),
+            period: r.period,
+            section_points: r.section_points,
+            t_transient: r.t_transient,
+            starts: vec![start],
+            final_state,
+            fingerprint,
+            chain: vec![],
+            error: r.error.clone(),
         }
     }
 }

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use super::region_view::{class_colour, dot, draw_regions, swatch};
 use super::regions::PanelRegions;
-use super::symbols::{colour, label, symbol};
+use super::symbols::{colour, label, mark};
 use crate::render::{write_svg_png, DrawResult, Drawing, FONT};
 use crate::text::tick_label;
 use crate::FigureError;
@@ -113,8 +113,8 @@ impl PhaseDiagram<'_> {
         r: i32,
     ) -> DrawResult<DB> {
         match (self.regions, self.paper_symbols) {
-            (None, _) => symbol(area, at, p.class, r, colour(p.class)),
-            (Some(_), true) => symbol(area, at, p.class, r, class_colour(p.class)),
+            (None, _) => mark(area, at, p, r, colour),
+            (Some(_), true) => mark(area, at, p, r, class_colour),
             (Some(_), false) => dot(area, at, p, (r - 2).max(2)),
         }
     }

@@ -21,6 +21,7 @@ pub fn class_rgb(c: Class) -> [u8; 3] {
         Class::QuasiPeriodic => [240, 228, 66],
         Class::MarginallyChaotic => [230, 159, 0],
         Class::Chaotic => [213, 94, 0],
+        Class::Multistable => [204, 121, 167],
         Class::Undecided => [150, 150, 150],
         Class::Failed => [0, 0, 0],
     }

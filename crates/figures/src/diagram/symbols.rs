@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use peel_sweep::Class;
+use peel_sweep::{Class, PointResult};
 
 /// The symbol's name in the legend.
 pub fn label(c: Class) -> &'static str {
@@ -14,6 +14,7 @@ pub fn label(c: Class) -> &'static str {
         Class::QuasiPeriodic => "quasi-periodic",
         Class::MarginallyChaotic => "marginally chaotic",
         Class::Chaotic => "chaotic",
+        Class::Multistable => "multistable",
         Class::Undecided => "undecided",
         Class::Failed => "failed",
     }
@@ -25,6 +26,7 @@ pub(crate) fn colour(c: Class) -> RGBColor {
         Class::Periodic | Class::LongPeriodic | Class::MarginallyChaotic | Class::Chaotic => BLACK,
         Class::FixedPoint => RGBColor(0, 90, 200),
         Class::QuasiPeriodic => RGBColor(0, 140, 60),
+        Class::Multistable => RGBColor(150, 60, 170),
         Class::Undecided => RGBColor(140, 140, 140),
         Class::Failed => RGBColor(210, 0, 0),
     }
@@ -81,6 +83,11 @@ pub(crate) fn symbol<DB: DrawingBackend>(
             (x - r, y),
             (x, y - r),
         ]),
+        // A double ring; at a point, [`mark`] puts the coexisting classes' symbols inside.
+        Class::Multistable => {
+            area.draw(&Circle::new((x, y), r, line))?;
+            area.draw(&Circle::new((x, y), r * 3 / 2, line))
+        }
         Class::Failed => {
             let h = r * 3 / 4;
             area.draw(&Rectangle::new(
@@ -89,4 +96,31 @@ pub(crate) fn symbol<DB: DrawingBackend>(
             ))
         }
     }
+}
+
+/// Draws the mark of point `p`: its class's symbol, or for a multistable point a ring with
+/// the symbols of the classes that coexist there side by side inside it.
+pub(crate) fn mark<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (x, y): (i32, i32),
+    p: &PointResult,
+    r: i32,
+    col: fn(Class) -> RGBColor,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    if p.class != Class::Multistable {
+        return symbol(area, (x, y), p.class, r, col(p.class));
+    }
+    let mut classes: Vec<Class> = p.attractors.iter().map(|a| a.class).collect();
+    classes.sort();
+    classes.dedup();
+    let ring = ShapeStyle::from(&col(Class::Multistable)).stroke_width(2);
+    let outer = r * 8 / 5;
+    area.draw(&Circle::new((x, y), outer, ring))?;
+    let n = classes.len().max(1) as i32;
+    let small = (r * 3 / 5).max(2);
+    for (i, c) in classes.into_iter().enumerate() {
+        let dx = (2 * i as i32 - (n - 1)) * small * 11 / 10;
+        symbol(area, (x + dx, y), c, small, col(c))?;
+    }
+    Ok(())
 }

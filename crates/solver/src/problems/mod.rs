@@ -22,7 +22,10 @@
 //!   non-normal), [`LinearDae`] (index-1 DAE with a singular mass matrix), [`FastUnstable`]
 //!   (an expansion at 1e5 1/s the state never sees: the tangent growth cap's test).
 //! - Chaotic flows for the Lyapunov code: [`Lorenz`], [`Rossler`].
+//! - Coexisting attractors for the multi-start and continuation code: [`Bautin`] (a stable
+//!   focus beside a stable cycle, the radii and the hysteresis interval in closed form).
 
+mod bautin;
 mod damped_rotation;
 mod fast_unstable;
 mod hires;
@@ -36,6 +39,7 @@ mod rossler;
 mod tests;
 mod van_der_pol;
 
+pub use bautin::Bautin;
 pub use damped_rotation::DampedRotation;
 pub use fast_unstable::FastUnstable;
 pub use hires::Hires;

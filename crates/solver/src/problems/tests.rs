@@ -142,6 +142,9 @@ fn jacobians_and_their_derivatives_match_finite_differences() {
     let ros = Rossler::CLASSICAL;
     check_derivatives("Rossler y0", &ros, &ros.initial(), 1e-2);
     check_derivatives("Rossler", &ros, &[-4.0, 6.5, 0.03], 1e-2);
+    let b = Bautin::new(-0.16, 2.0);
+    check_derivatives("Bautin", &b, &[0.6, -0.3], 1e-2);
+    check_derivatives("Bautin far", &b, &[-1.1, 0.7], 1e-2);
 }
 
 /// A problem whose Jacobian derivative is deliberately wrong (a sign flipped), to show that
@@ -253,6 +256,12 @@ fn invariants_and_reference_data_are_consistent() {
     assert!((s - 1.0).abs() < 1e-12, "Robertson t=1e11 sum {s}");
     let s = Hires::Y_REF[6] + Hires::Y_REF[7];
     assert!((s - 0.0057).abs() < 1e-15, "HIRES y7 + y8 = {s}");
+    // Bautin's cycles are the roots of g: r− = √0.2, r+ = √0.8 at μ = −0.16 (1 + 4μ = 0.36);
+    // past the fold only the focus, past the Hopf point only the outer cycle.
+    let (lo, hi) = Bautin::new(-0.16, 1.0).cycle_radii();
+    assert!((lo.unwrap() - 0.2f64.sqrt()).abs() < 1e-15 && (hi.unwrap() - 0.8f64.sqrt()).abs() < 1e-15);
+    assert_eq!(Bautin::new(-0.3, 1.0).cycle_radii(), (None, None));
+    assert!(Bautin::new(0.1, 1.0).cycle_radii().0.is_none());
     // The scaled and unscaled van der Pol references are the same point.
     assert_eq!(VanDerPol::Y_REF_T2[0], VanDerPolMu::Y_REF_MU1000_T2000[0]);
     assert!((VanDerPol::Y_REF_T2[1] - 1000.0 * VanDerPolMu::Y_REF_MU1000_T2000[1]).abs() < 1e-15);
@@ -286,6 +295,7 @@ fn jacobian_traces_match_the_jacobian() {
     check("VanDerPolMu", &VanDerPolMu::new(3.0), &[-0.4, 2.0]);
     check("Lorenz", &Lorenz::CLASSICAL, &[-7.1, 3.3, 24.0]);
     check("Rossler", &Rossler::CLASSICAL, &[-4.0, 6.5, 0.03]);
+    check("Bautin", &Bautin::new(-0.16, 2.0), &[0.6, -0.3]);
 }
 
 #[test]

@@ -23,12 +23,15 @@
 //! any machine and thread count; the wall-time budget is a safety net whose hit is reported
 //! as `undecided` with the reason.
 
+pub mod attractors;
 mod evidence;
 mod exponents;
+mod multistart;
 mod periodic;
 mod section;
 mod settings;
 mod stability;
+mod starts;
 mod student_t;
 mod transient;
 mod verdict;
@@ -44,7 +47,9 @@ pub use evidence::{
     Evidence, ExponentEvidence, Indication, IndicatorEvidence, Look, PeriodEvidence,
     RecheckEvidence, StabilityEvidence, TransientEvidence,
 };
+pub use attractors::{Fingerprint, Placed, Survey};
 pub use settings::ClassifierSettings;
+pub use starts::StartKind;
 pub use student_t::critical_value;
 pub use verdict::exponents_class;
 pub use windows::{Trend, WindowStats, STAT_NAMES};
@@ -81,13 +86,24 @@ impl Ctx<'_> {
     }
 }
 
-/// Classify one point. Never panics on a bad integration: the error is recorded.
+/// Classify one point from the settings' starts. Never panics on a bad integration: the
+/// error is recorded.
 pub fn classify(params: &Params, settings: &ClassifierSettings) -> PointResult {
+    classify_seeded(params, settings, None)
+}
+
+/// Classify one point with `seed` (a continuation's neighbour's final state), if given, as
+/// the first start, before the settings' starts.
+pub fn classify_seeded(
+    params: &Params,
+    settings: &ClassifierSettings,
+    seed: Option<[f64; 4]>,
+) -> PointResult {
     let started = Instant::now();
     let mut r = PointResult::empty(params, settings);
     let mut stats = Stats::default();
     let mut evidence = Evidence::default();
-    if let Err(e) = run(params, settings, &mut r, started, &mut stats, &mut evidence) {
+    if let Err(e) = run(params, settings, seed, &mut r, started, &mut stats, &mut evidence) {
         r.class = if matches!(e, ClassifyError::WallBudget { .. }) {
             Class::Undecided
         } else {
@@ -105,6 +121,7 @@ pub fn classify(params: &Params, settings: &ClassifierSettings) -> PointResult {
 fn run(
     params: &Params,
     s: &ClassifierSettings,
+    seed: Option<[f64; 4]>,
     r: &mut PointResult,
     started: Instant,
     stats: &mut Stats,
@@ -124,7 +141,7 @@ fn run(
         ev: Evidence::default(),
         steps: 0,
     };
-    let result = pipeline(&mut ctx, &st, r);
+    let result = multistart::run(&mut ctx, &st, seed, r);
     *stats = ctx.stats;
     *evidence = std::mem::take(&mut ctx.ev);
     result
@@ -141,22 +158,45 @@ fn slowest_period(st: &Stability) -> Option<f64> {
         .map(|w| 2.0 * std::f64::consts::PI / w)
 }
 
-fn pipeline(ctx: &mut Ctx<'_>, st: &Stability, r: &mut PointResult) -> Result<(), ClassifyError> {
+/// Where a start's run settled: at the fixed point, or on an attractor whose transient is over.
+enum Settled {
+    FixedPoint { t: f64 },
+    Reached(Box<Reached>),
+}
+
+/// Stages 1–2 from `y0`. Stage 1 (the return to a stable fixed point, judged against its
+/// eigenvalues) applies to the perturbed fixed point only; every other start goes straight
+/// to the transient, which still notices an arrival at the fixed point.
+fn settle(
+    ctx: &mut Ctx<'_>,
+    st: &Stability,
+    kind: StartKind,
+    y0: [f64; 4],
+) -> Result<Settled, ClassifyError> {
     let s = ctx.s;
-    let y0 = ctx.model.perturbed_start(s.perturb);
-    let (t, y) = if st.stable {
+    let (t, y) = if st.stable && kind == StartKind::FixedPoint {
         match stability::run(ctx, st, y0)? {
-            stability::Outcome::FixedPoint { t } => {
-                fixed_point(r, st, t);
-                return Ok(());
-            }
+            stability::Outcome::FixedPoint { t } => return Ok(Settled::FixedPoint { t }),
             stability::Outcome::Elsewhere { t, y } => (t, y),
         }
     } else {
-        ctx.ev.say(format!(
-            "The fixed point is unstable (max Re λ = {:.4} 1/s).",
-            st.max_real_part()
-        ));
+        ctx.ev.say(if st.stable {
+            format!(
+                "The fixed point is stable (max Re λ = {:.4} 1/s); start `{}` at v = {:.4e} m/s, F = {:.2} N.",
+                st.max_real_part(),
+                kind.as_str(),
+                y0[3],
+                ctx.model.pull_force(y0[2])
+            )
+        } else {
+            format!(
+                "The fixed point is unstable (max Re λ = {:.4} 1/s); start `{}` at v = {:.4e} m/s, F = {:.2} N.",
+                st.max_real_part(),
+                kind.as_str(),
+                y0[3],
+                ctx.model.pull_force(y0[2])
+            )
+        });
         (0.0, y0)
     };
     let fp = st.fixed_point;
@@ -164,10 +204,27 @@ fn pipeline(ctx: &mut Ctx<'_>, st: &Stability, r: &mut PointResult) -> Result<()
     let back = move |y: &[f64; 4]| stability::distance(y, &fp, atol) < tol;
     let watch_fp: Option<transient::AtFixedPoint<'_>> = st.stable.then_some(&back);
     let reached = transient::run(ctx, t, y, slowest_period(st), watch_fp)?;
-    if let Some(tf) = reached.at_fixed_point {
-        fixed_point(r, st, tf);
-        return Ok(());
-    }
+    Ok(match reached.at_fixed_point {
+        Some(t) => Settled::FixedPoint { t },
+        None => Settled::Reached(Box::new(reached)),
+    })
+}
+
+/// Stages 3–7 where the run settled.
+fn decide(
+    ctx: &mut Ctx<'_>,
+    st: &Stability,
+    settled: &Settled,
+    r: &mut PointResult,
+) -> Result<(), ClassifyError> {
+    let s = ctx.s;
+    let reached = match settled {
+        Settled::FixedPoint { t } => {
+            fixed_point(r, st, *t);
+            return Ok(());
+        }
+        Settled::Reached(reached) => reached,
+    };
     r.t_transient = reached.t;
     r.section_points = Some(reached.section.count);
     if reached.stationary_from.is_some() {
@@ -177,10 +234,10 @@ fn pipeline(ctx: &mut Ctx<'_>, st: &Stability, r: &mut PointResult) -> Result<()
                 cycle(r, c, &fl, &reached.section, p, s.section_tol);
                 return Ok(());
             }
-            return measure(ctx, &reached, r, false);
+            return measure(ctx, reached, r, false);
         }
     }
-    measure(ctx, &reached, r, true)
+    measure(ctx, reached, r, true)
 }
 
 /// Stages 5–7 from where the transient ended.

@@ -1,6 +1,8 @@
 //! [`ClassifierSettings`]: every threshold the classifier uses, recorded with each verdict.
 
 use peel_solver::Config;
+
+use super::starts::StartKind;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -16,8 +18,16 @@ pub struct ClassifierSettings {
     pub tangent_tol: f64,
     /// `h · max(Re λ(J), 0) ≤ c` while tangents are integrated (`null`: no cap).
     pub tangent_growth_cap: Option<f64>,
-    /// Start: the fixed point with `v` raised by this fraction.
+    /// The starts of a point's runs, in order (the first decides the point's fields; each
+    /// other's run is classified in full only when it reaches an attractor not seen yet).
+    pub starts: Vec<StartKind>,
+    /// Start `fixed_point`: the fixed point with `v` raised by this fraction.
     pub perturb: f64,
+    /// Two runs reached the same attractor when their fingerprints agree within this
+    /// fraction of each statistic's amplitude …
+    pub attractor_rel: f64,
+    /// … plus this many combined standard errors of the window means.
+    pub attractor_z: f64,
 
     /// Stable fixed point: the run from the perturbed start is followed for at least this long
     /// (s) …
@@ -108,7 +118,10 @@ impl Default for ClassifierSettings {
             atol: 1e-10,
             tangent_tol: 1e-6,
             tangent_growth_cap: Some(0.5),
+            starts: vec![StartKind::FixedPoint, StartKind::Slip, StartKind::Stick],
             perturb: 0.01,
+            attractor_rel: 0.01,
+            attractor_z: 5.0,
             fixed_point_t: 50.0,
             fixed_point_t_max: 2000.0,
             fixed_point_tol: 1e-6,
@@ -188,7 +201,13 @@ impl ClassifierSettings {
     /// A one-line description of the first field out of range, if any.
     pub fn invalid(&self) -> Option<String> {
         let pos = |x: f64| x.is_finite() && x > 0.0;
-        let checks: [(&str, bool); 12] = [
+        let checks: [(&str, bool); 15] = [
+            (
+                "starts",
+                !self.starts.is_empty() && !self.starts.contains(&StartKind::Seed),
+            ),
+            ("attractor_rel", self.attractor_rel >= 0.0),
+            ("attractor_z", self.attractor_z >= 0.0),
             ("rtol", pos(self.rtol)),
             ("atol", pos(self.atol)),
             ("tangent_tol", pos(self.tangent_tol)),

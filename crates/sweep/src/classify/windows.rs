@@ -18,6 +18,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use super::attractors::Fingerprint;
 use super::student_t::critical_value;
 
 /// The statistics a window records, by name.
@@ -221,14 +222,36 @@ fn slope(y: &[f64]) -> (f64, f64) {
 /// mean over independent halves this is its standard error), which a drift across windows
 /// does not inflate the way residuals about a fitted line would (an accelerating drift has
 /// curvature the line leaves in its residuals).
+/// The scale each statistic is judged on: the amplitude of `α` for its four, that of `F`
+/// for its four and the section force, the crossing rate itself.
+fn scales(w: &[WindowStats]) -> [f64; NSTAT] {
+    let m = w.len().max(1) as f64;
+    let mean = |i: usize| w.iter().map(|x| x.values[i]).sum::<f64>() / m;
+    let (alpha_amp, force_amp) = (mean(1) - mean(0), mean(5) - mean(4));
+    std::array::from_fn(|i| {
+        match i {
+            0..=3 => alpha_amp,
+            4..=7 | 9 => force_amp,
+            _ => mean(i),
+        }
+        .abs()
+        .max(1e-12)
+    })
+}
+
+/// The attractor's fingerprint from stationary windows: each statistic's mean over them
+/// with its standard error, on the scales of the trend test.
+pub(super) fn fingerprint(w: &[WindowStats]) -> Fingerprint {
+    let values: Vec<Vec<f64>> = w.iter().map(|x| x.values.to_vec()).collect();
+    Fingerprint::from_windows(&values, scales(w).to_vec())
+}
+
 pub fn trend(w: &[WindowStats], drift_rel: f64) -> Option<Trend> {
     let m = w.len();
     if m < 3 {
         return None;
     }
-    let mean = |i: usize| w.iter().map(|x| x.values[i]).sum::<f64>() / m as f64;
-    let alpha_amp = mean(1) - mean(0);
-    let force_amp = mean(5) - mean(4);
+    let scales = scales(w);
     let t_crit = critical_value(0.02, m as f64);
     let mut worst = Trend {
         stationary: true,
@@ -239,13 +262,7 @@ pub fn trend(w: &[WindowStats], drift_rel: f64) -> Option<Trend> {
     let mut worst_ratio = f64::NEG_INFINITY;
     let mut stationary = true;
     for (i, name) in STAT_NAMES.iter().enumerate() {
-        let scale = match i {
-            0..=3 => alpha_amp,
-            4..=7 | 9 => force_amp,
-            _ => mean(i),
-        }
-        .abs()
-        .max(1e-12);
+        let scale = scales[i];
         let y: Vec<f64> = w.iter().map(|x| x.values[i]).collect();
         let (b, sxx) = slope(&y);
         let noise = (w

@@ -6,10 +6,18 @@ use crate::{Class, PointResult};
 /// and a class that is a verdict. `undecided` and `failed` say nothing about the region, so
 /// they disagree with everything, themselves included, and the cells around them are split.
 ///
-/// The rule sees the whole results, not only the classes, so that a result with several
-/// attractors can be compared attractor by attractor when points can have several.
+/// Two `multistable` points lie in one region when the same classes coexist at both (the
+/// sets of their attractors' classes are equal).
 pub fn same_region(a: &PointResult, b: &PointResult) -> bool {
-    decided(a.class) && a.class == b.class
+    decided(a.class) && a.class == b.class && (a.class != Class::Multistable || coexisting(a) == coexisting(b))
+}
+
+/// The classes of a point's attractors, as a sorted set.
+fn coexisting(r: &PointResult) -> Vec<Class> {
+    let mut c: Vec<Class> = r.attractors.iter().map(|a| a.class).collect();
+    c.sort();
+    c.dedup();
+    c
 }
 
 /// Whether a class is a verdict on the attractor. No wildcard arm: a new class must be
@@ -21,7 +29,8 @@ fn decided(c: Class) -> bool {
         | Class::LongPeriodic
         | Class::QuasiPeriodic
         | Class::MarginallyChaotic
-        | Class::Chaotic => true,
+        | Class::Chaotic
+        | Class::Multistable => true,
         Class::Undecided | Class::Failed => false,
     }
 }

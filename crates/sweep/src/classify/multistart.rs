@@ -1,0 +1,133 @@
+//! Several starts per point: each start's run settles (stages 1–2), its fingerprint is
+//! placed among the attractors already found ([`Survey`]), and only a run that reached a new
+//! one is classified in full (stages 3–7). The first start's classification fills the
+//! point's fields; every attractor goes into `attractors`, with the starts that reached it;
+//! two or more make the point `multistable`.
+//!
+//! A fingerprint mismatch can come from a transient that never passed its trend test; so a
+//! new attractor that is a cycle of the same class and period (to `1e-3` relative) as one
+//! already found is merged into it after its classification.
+//!
+//! The first start's failure fails the point as before. Another start's failure leaves the
+//! point's class to the attractors found, with the error recorded as the point's `error` and
+//! in the chain: the survey of attractors is then incomplete.
+
+use peel_model::Stability;
+
+use super::attractors::{Fingerprint, Placed, Survey};
+use super::starts::{self, StartKind};
+use super::windows;
+use super::{decide, settle, Ctx, Settled};
+use crate::result::Attractor;
+use crate::{Class, ClassifyError, PointResult};
+
+/// Classify from every start into `r`.
+pub(super) fn run(
+    ctx: &mut Ctx<'_>,
+    st: &Stability,
+    seed: Option<[f64; 4]>,
+    r: &mut PointResult,
+) -> Result<(), ClassifyError> {
+    let s = ctx.s;
+    let kinds: Vec<StartKind> = seed
+        .map(|_| StartKind::Seed)
+        .into_iter()
+        .chain(s.starts.iter().copied())
+        .collect();
+    let state = |kind| starts::state(ctx.model, kind, s.perturb, seed.unwrap_or_default());
+    let mut survey = Survey::new(s.attractor_rel, s.attractor_z);
+    let first = kinds[0];
+    let settled = settle(ctx, st, first, state(first))?;
+    let (fp, y_end) = fingerprint_of(ctx, st, &settled);
+    survey.place(fp.clone(), 0);
+    decide(ctx, st, &settled, r)?;
+    r.final_state = Some(y_end);
+    let mut found = vec![Attractor::of(r, first, y_end, fp)];
+    let mut told = vec![];
+    for (i, &kind) in kinds.iter().enumerate().skip(1) {
+        let primary = std::mem::take(&mut ctx.ev);
+        let outcome = other(ctx, st, kind, state(kind), &mut survey, &mut found, i);
+        let chain = std::mem::replace(&mut ctx.ev, primary).chain;
+        match outcome {
+            Ok(j) => told.push(format!("`{}` → {}", kind.as_str(), j + 1)),
+            Err(e) => {
+                told.push(format!("`{}` stopped ({e})", kind.as_str()));
+                told.extend(chain.last().map(|c| format!("(its last evidence: {c})")));
+                r.error.get_or_insert(e.into());
+            }
+        }
+    }
+    let names: Vec<String> = found
+        .iter()
+        .enumerate()
+        .map(|(j, a)| format!("{} {}", j + 1, a.class))
+        .collect();
+    let real = found.iter().filter(|a| a.class != Class::Failed).count();
+    ctx.ev.say(format!(
+        "Starts: `{}` → 1{}{}; attractors: {}{}.",
+        first.as_str(),
+        if told.is_empty() { "" } else { ", " },
+        told.join(", "),
+        names.join(", "),
+        if real > 1 { ": multistable" } else { "" }
+    ));
+    if real > 1 {
+        r.class = Class::Multistable;
+    }
+    r.attractors = found;
+    Ok(())
+}
+
+/// One more start: the index of the attractor its run reached (a new one classified).
+fn other(
+    ctx: &mut Ctx<'_>,
+    st: &Stability,
+    kind: StartKind,
+    y0: [f64; 4],
+    survey: &mut Survey,
+    found: &mut Vec<Attractor>,
+    i: usize,
+) -> Result<usize, ClassifyError> {
+    let settled = settle(ctx, st, kind, y0)?;
+    let (fp, y_end) = fingerprint_of(ctx, st, &settled);
+    let j = match survey.place(fp.clone(), i) {
+        Placed::Known(j) => {
+            found[j].starts.push(kind);
+            return Ok(j);
+        }
+        Placed::New(j) => j,
+    };
+    let mut r = PointResult::empty(ctx.model.params(), ctx.s);
+    decide(ctx, st, &settled, &mut r)?;
+    let same_cycle = |a: &Attractor| {
+        a.class == r.class
+            && matches!((a.period, r.period), (Some(p), Some(q)) if (p - q).abs() <= 1e-3 * p)
+    };
+    if let Some(k) = found.iter().position(same_cycle) {
+        survey.drop_last();
+        survey.merge_into(k, i);
+        found[k].starts.push(kind);
+        return Ok(k);
+    }
+    let mut a = Attractor::of(&r, kind, y_end, fp);
+    a.chain = std::mem::take(&mut ctx.ev.chain);
+    found.push(a);
+    Ok(j)
+}
+
+/// The fingerprint of where a run settled and the state it stood at.
+fn fingerprint_of(ctx: &Ctx<'_>, st: &Stability, settled: &Settled) -> (Fingerprint, [f64; 4]) {
+    match settled {
+        Settled::FixedPoint { .. } => (
+            Fingerprint::fixed_point(&st.fixed_point, ctx.s.atol),
+            st.fixed_point,
+        ),
+        Settled::Reached(r) => {
+            let done = &r.windows.done;
+            let from = r
+                .stationary_from
+                .unwrap_or(done.len().saturating_sub(ctx.s.stationary_windows));
+            (windows::fingerprint(&done[from..]), r.y)
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! Where the runs of a point start ([`StartKind`]): the perturbed fixed point, and two
+//! large-amplitude states of a stick-slip cycle, so that an attractor that does not grow out
+//! of the fixed point's neighbourhood is found too.
+//!
+//! A relaxation cycle of the tape jumps from the stick branch of `f(v)` (left of its maximum
+//! `f_max` at `v_max`) to the slip branch (right of its minimum `f_min` at `v_min`) at the
+//! force `F = f_max`, and back at `F = f_min` (the paper's Fig. 1(b) and its v–F plots). The
+//! `slip` start is the state just after the first jump, `F = k u = f_max` with `v` on the
+//! slip branch where `f(v) = f_max`; the `stick` start the state just after the second,
+//! `F = f_min` with `v` on the stick branch where `f(v) = f_min`. Both keep the fixed point's
+//! `α = 0`, `ω = V/R`. Where `f(·, V)` has no maximum and minimum (outside the unstable
+//! window) they fall back to `v = 10 V` and `v = V/10` at the fixed point's force.
+
+use peel_model::{PeelForce, TapeModel};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// A start of a point's runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum StartKind {
+    /// The fixed point with `v` raised by `perturb`.
+    FixedPoint,
+    /// Just after the stick-to-slip jump of a relaxation cycle.
+    Slip,
+    /// Just after the slip-to-stick jump.
+    Stick,
+    /// A given state: a continuation's neighbour's final state.
+    Seed,
+}
+
+impl StartKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            StartKind::FixedPoint => "fixed_point",
+            StartKind::Slip => "slip",
+            StartKind::Stick => "stick",
+            StartKind::Seed => "seed",
+        }
+    }
+}
+
+/// The force's local maximum and minimum `(v_max, v_min)` at this `V`, if it has both:
+/// sign changes of `∂f/∂v` on a log grid over 1e-6…1e3 m/s, refined by bisection.
+fn extrema(f: &PeelForce) -> Option<(f64, f64)> {
+    let n = 900;
+    let v_at = |i: usize| 10f64.powf(-6.0 + 9.0 * i as f64 / n as f64);
+    let dv = |v: f64| f.dv(v).unwrap_or(f64::NAN);
+    let mut roots = vec![];
+    for i in 0..n {
+        let (a, b) = (v_at(i), v_at(i + 1));
+        if dv(a) * dv(b) < 0.0 {
+            roots.push(bisect(&dv, a, b));
+        }
+    }
+    match roots[..] {
+        [v_max, v_min, ..] if dv(v_max * 0.999) > 0.0 => Some((v_max, v_min)),
+        _ => None,
+    }
+}
+
+/// A root of `g` in `[a, b]` where `g` changes sign (60 halvings: to the last bit).
+fn bisect(g: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let ga = g(a);
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if (g(m) > 0.0) == (ga > 0.0) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// The state a start of `kind` begins at (`seed` for [`StartKind::Seed`]).
+pub(super) fn state(model: &TapeModel, kind: StartKind, perturb: f64, seed: [f64; 4]) -> [f64; 4] {
+    let fp = model.fixed_point();
+    let f = model.force();
+    let k = model.params().constants.k;
+    let v = model.params().velocity;
+    let on_branch = |force: f64, lo: f64, hi: f64| {
+        let g = |x: f64| f.value(x).unwrap_or(f64::NAN) - force;
+        (g(lo) * g(hi) < 0.0).then(|| bisect(&g, lo, hi))
+    };
+    let jump = |force: f64, v_new: Option<f64>, fallback: f64| match v_new {
+        Some(v_new) => [fp[0], fp[1], force / k, v_new],
+        None => [fp[0], fp[1], fp[2], fallback],
+    };
+    match kind {
+        StartKind::FixedPoint => model.perturbed_start(perturb),
+        StartKind::Seed => seed,
+        StartKind::Slip => match extrema(f) {
+            Some((v_max, v_min)) => {
+                let f_max = f.value(v_max).unwrap_or(fp[2] * k);
+                jump(f_max, on_branch(f_max, v_min, 1e3), 10.0 * v)
+            }
+            None => jump(fp[2] * k, None, 10.0 * v),
+        },
+        StartKind::Stick => match extrema(f) {
+            Some((v_max, v_min)) => {
+                let f_min = f.value(v_min).unwrap_or(fp[2] * k);
+                jump(f_min, on_branch(f_min, 1e-9, v_max), 0.1 * v)
+            }
+            None => jump(fp[2] * k, None, 0.1 * v),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use peel_model::Params;
+
+    #[test]
+    fn the_jumps_land_on_the_branches_at_the_extreme_forces() {
+        // docs/model.md: at V = 1, f has its maximum 280.8 N at v = 0.673 m/s and its minimum
+        // 198.3 N at v = 8.24 m/s.
+        let model = TapeModel::new(Params::new(1e-2, 1e-3, 1.0).unwrap()).unwrap();
+        let (v_max, v_min) = extrema(model.force()).unwrap();
+        assert!((v_max - 0.673).abs() < 5e-3 && (v_min - 8.24).abs() < 5e-2);
+        let k = model.params().constants.k;
+        let slip = state(&model, StartKind::Slip, 0.01, [0.0; 4]);
+        let stick = state(&model, StartKind::Stick, 0.01, [0.0; 4]);
+        assert!((slip[2] * k - 280.8).abs() < 0.1 && slip[3] > v_min);
+        assert!((stick[2] * k - 198.3).abs() < 0.1 && stick[3] < v_max);
+        for y in [slip, stick] {
+            let f = model.force().value(y[3]).unwrap();
+            assert!((f - y[2] * k).abs() < 1e-9 * f, "on f(v) at the jump");
+        }
+    }
+}

@@ -1,0 +1,102 @@
+//! Continuation along one parameter: the values walked in order, up and then down, each
+//! point started from the state the previous one ended at, so that an attractor is followed
+//! for as long as it exists and hysteresis shows (the up and down legs disagree over an
+//! interval of coexistence).
+//!
+//! The walk is a function of its steps and its first seed alone, so it is deterministic; it
+//! can be resumed at any step from the state the step before it ended at (the caller keeps
+//! the states, e.g. in each record's `final_state`). The down leg starts at the top value
+//! again, seeded by the up leg's last state: both legs have a point at every value.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// The direction a step of the walk goes in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Leg {
+    Up,
+    Down,
+}
+
+impl Leg {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Leg::Up => "up",
+            Leg::Down => "down",
+        }
+    }
+}
+
+/// One step: the `index`-th value (in ascending order) on `leg`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    pub index: usize,
+    pub leg: Leg,
+    pub value: f64,
+}
+
+/// The steps over `values` (sorted ascending here): up, then with `both_ways` down.
+pub fn steps(values: &[f64], both_ways: bool) -> Vec<Step> {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let up = v.iter().enumerate().map(|(index, &value)| Step {
+        index,
+        leg: Leg::Up,
+        value,
+    });
+    let down = v.iter().enumerate().rev().map(|(index, &value)| Step {
+        index,
+        leg: Leg::Down,
+        value,
+    });
+    up.chain(down.take(if both_ways { v.len() } else { 0 }))
+        .collect()
+}
+
+/// Walk `steps[from..]`, step `i` seeded by the state step `i − 1` ended at (`seed` for the
+/// first walked). `at` does a step's work (and keeps its result) and returns its end state.
+/// The last end state is returned.
+pub fn walk<S, E>(
+    steps: &[Step],
+    from: usize,
+    mut seed: Option<S>,
+    mut at: impl FnMut(&Step, Option<&S>) -> Result<S, E>,
+) -> Result<Option<S>, E> {
+    for st in steps.iter().skip(from) {
+        seed = Some(at(st, seed.as_ref())?);
+    }
+    Ok(seed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn up_then_down_over_every_value() {
+        let s = steps(&[0.3, 0.1, 0.2], true);
+        let v: Vec<(Leg, f64)> = s.iter().map(|s| (s.leg, s.value)).collect();
+        assert_eq!(
+            v,
+            [
+                (Leg::Up, 0.1),
+                (Leg::Up, 0.2),
+                (Leg::Up, 0.3),
+                (Leg::Down, 0.3),
+                (Leg::Down, 0.2),
+                (Leg::Down, 0.1)
+            ]
+        );
+        assert_eq!(steps(&[0.3, 0.1], false).len(), 2);
+        // Each step sees the state the one before it ended at; a resumed walk the same.
+        let mut seen = vec![];
+        let end = walk(&s, 2, Some(10), |st, seed| {
+            seen.push((st.index, seed.copied()));
+            Ok::<_, ()>(st.index * 100)
+        })
+        .unwrap();
+        assert_eq!(seen, [(2, Some(10)), (2, Some(200)), (1, Some(200)), (0, Some(100))]);
+        assert_eq!(end, Some(0));
+    }
+}
