@@ -6,6 +6,7 @@
 //! `-I -1e-3`), so that it reaches the check that names the problem, rather than clap taking
 //! it for a flag.
 
+mod bifurcation;
 mod cluster;
 mod model;
 mod plot;
@@ -17,6 +18,7 @@ use std::any::TypeId;
 
 use clap::{Command as ClapCommand, CommandFactory, FromArgMatches, Parser, Subcommand};
 
+pub use bifurcation::BifurcationArgs;
 pub use cluster::{MergeArgs, SlurmArgs};
 pub use model::{
     FloquetArgs, Format, LyapunovArgs, LyapunovRun, SimulateArgs, SimulateRun, StabilityArgs,
@@ -53,6 +55,8 @@ pub enum Command {
     Floquet(FloquetArgs),
     /// Classify one (I, m, V) point: fixed point, periodic, chaotic, ...
     Classify(ClassifyArgs),
+    /// Orbit diagram along one parameter (section values and λ1), walked up and down as a continuation (resumable).
+    Bifurcation(BifurcationArgs),
     /// Classify every point of a sweep definition in parallel (resumable) and draw the phase diagram.
     Sweep(SweepArgs),
     /// Classify the points of a file of known answers and compare.

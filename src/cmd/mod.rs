@@ -1,5 +1,6 @@
 //! The commands, one file per family: validated settings in, library calls, output out.
 
+mod bifurcation;
 mod cluster;
 mod fake;
 mod model;
@@ -22,6 +23,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Lyapunov(a) => model::lyapunov(a),
         Command::Floquet(a) => model::floquet_cmd(a),
         Command::Classify(a) => sweep::classify_cmd(a),
+        Command::Bifurcation(a) => bifurcation::bifurcation(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Check(a) => sweep::check(a),
         Command::Diagram(a) => sweep::diagram(a),

@@ -29,6 +29,7 @@
 //!
 //! Units on every axis: `v [m/s]`, `F [N]` and `f(v, V) [N]`, `t [s]`, `λ [1/s]`.
 
+mod bifurcation_figure;
 mod dae_figure;
 pub mod diagram;
 mod error;
@@ -47,6 +48,7 @@ mod sampling;
 mod text;
 mod trajectory;
 
+pub use bifurcation_figure::bifurcation_figure;
 pub use dae_figure::{dae_figure, dae_slope_plot, dae_step_plot, write_dae, DaePlan};
 pub use error::FigureError;
 pub use figure::{Figure, FigureFiles};

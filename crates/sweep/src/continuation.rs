@@ -5,8 +5,9 @@
 //!
 //! The walk is a function of its steps and its first seed alone, so it is deterministic; it
 //! can be resumed at any step from the state the step before it ended at (the caller keeps
-//! the states, e.g. in each record's `final_state`). The down leg starts at the top value
-//! again, seeded by the up leg's last state: both legs have a point at every value.
+//! the states, e.g. in each record's `final_state`). Each leg starts at the system's default
+//! start (the down leg at the top value), so the two legs are independent and run in
+//! parallel; both have a point at every value.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -36,22 +37,21 @@ pub struct Step {
     pub value: f64,
 }
 
-/// The steps over `values` (sorted ascending here): up, then with `both_ways` down.
-pub fn steps(values: &[f64], both_ways: bool) -> Vec<Step> {
+/// The legs over `values` (sorted ascending here): up, and with `both_ways` down. Each leg
+/// starts afresh (at its system's default start), so the legs can run in parallel.
+pub fn legs(values: &[f64], both_ways: bool) -> Vec<Vec<Step>> {
     let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
-    let up = v.iter().enumerate().map(|(index, &value)| Step {
-        index,
-        leg: Leg::Up,
-        value,
-    });
-    let down = v.iter().enumerate().rev().map(|(index, &value)| Step {
-        index,
-        leg: Leg::Down,
-        value,
-    });
-    up.chain(down.take(if both_ways { v.len() } else { 0 }))
-        .collect()
+    let leg = |leg, order: &mut dyn Iterator<Item = (usize, &f64)>| -> Vec<Step> {
+        order
+            .map(|(index, &value)| Step { index, leg, value })
+            .collect()
+    };
+    let mut out = vec![leg(Leg::Up, &mut v.iter().enumerate())];
+    if both_ways {
+        out.push(leg(Leg::Down, &mut v.iter().enumerate().rev()));
+    }
+    out
 }
 
 /// Walk `steps[from..]`, step `i` seeded by the state step `i − 1` ended at (`seed` for the
@@ -75,28 +75,27 @@ mod tests {
 
     #[test]
     fn up_then_down_over_every_value() {
-        let s = steps(&[0.3, 0.1, 0.2], true);
-        let v: Vec<(Leg, f64)> = s.iter().map(|s| (s.leg, s.value)).collect();
+        let l = legs(&[0.3, 0.1, 0.2], true);
+        let v: Vec<Vec<(Leg, f64)>> = l
+            .iter()
+            .map(|l| l.iter().map(|s| (s.leg, s.value)).collect())
+            .collect();
         assert_eq!(
             v,
             [
-                (Leg::Up, 0.1),
-                (Leg::Up, 0.2),
-                (Leg::Up, 0.3),
-                (Leg::Down, 0.3),
-                (Leg::Down, 0.2),
-                (Leg::Down, 0.1)
+                vec![(Leg::Up, 0.1), (Leg::Up, 0.2), (Leg::Up, 0.3)],
+                vec![(Leg::Down, 0.3), (Leg::Down, 0.2), (Leg::Down, 0.1)]
             ]
         );
-        assert_eq!(steps(&[0.3, 0.1], false).len(), 2);
+        assert_eq!(legs(&[0.3, 0.1], false).len(), 1);
         // Each step sees the state the one before it ended at; a resumed walk the same.
         let mut seen = vec![];
-        let end = walk(&s, 2, Some(10), |st, seed| {
+        let end = walk(&l[1], 1, Some(10), |st, seed| {
             seen.push((st.index, seed.copied()));
             Ok::<_, ()>(st.index * 100)
         })
         .unwrap();
-        assert_eq!(seen, [(2, Some(10)), (2, Some(200)), (1, Some(200)), (0, Some(100))]);
+        assert_eq!(seen, [(1, Some(10)), (0, Some(100))]);
         assert_eq!(end, Some(0));
     }
 }

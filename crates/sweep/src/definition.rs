@@ -40,6 +40,7 @@ use crate::axis::parse_axis;
 pub use crate::axis::{Axis, Range, MAX_AXIS_VALUES};
 use crate::fields::{field_err, no_unknown, object, parse_json, read_text, type_name};
 use crate::refine::{parse_refine, Refine};
+use crate::bifurcation::ParamAxis;
 use crate::settings::parse_settings;
 use crate::{ClassifierSettings, SweepError};
 
@@ -78,6 +79,9 @@ pub struct SweepDefinition {
     /// Refinement of the grid where the classes change; the axes are then its coarse level.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub refine: Option<Refine>,
+    /// A continuation sweep: the lines along this axis walked up and down, each point
+    /// seeded by its neighbour's final state (`{"continuation": {"axis": "mass"}}`).
+    pub continuation: Option<ParamAxis>,
     /// Where the definition was read from (for messages); not part of the definition.
     #[serde(skip)]
     pub origin: PathBuf,
@@ -124,7 +128,7 @@ impl SweepDefinition {
             path,
             "",
             obj,
-            &["name", "axes", "classifier", "output", "refine"],
+            &["name", "axes", "classifier", "output", "refine", "continuation"],
         )?;
         let name = match obj.get("name") {
             None => return Err(field_err(path, "name", "missing")),
@@ -180,6 +184,7 @@ impl SweepDefinition {
             classifier,
             output,
             refine: None,
+            continuation: None,
             origin: path.to_path_buf(),
         };
         let n = def.len();
@@ -193,6 +198,9 @@ impl SweepDefinition {
         if let Some(v) = obj.get("refine").filter(|v| !v.is_null()) {
             let axes = [&def.axes.inertia, &def.axes.mass];
             def.refine = Some(parse_refine(path, "refine", v, axes, n)?);
+        }
+        if let Some(v) = obj.get("continuation").filter(|v| !v.is_null()) {
+            def.continuation = Some(parse_continuation(path, v, def.refine.is_some())?);
         }
         Ok(def)
     }
@@ -257,6 +265,9 @@ impl SweepDefinition {
         if let Some(r) = &self.refine {
             canonical["refine"] = serde_json::to_value(r).unwrap_or(Value::Null);
         }
+        if let Some(a) = &self.continuation {
+            canonical["continuation"] = serde_json::to_value(a).unwrap_or(Value::Null);
+        }
         let mut out = String::new();
         write_canonical(&canonical, &mut out);
         out
@@ -266,6 +277,35 @@ impl SweepDefinition {
     /// as 16 hex digits. Equal across runs, machines and thread counts.
     pub fn fingerprint(&self) -> String {
         format!("{:016x}", fnv1a64(self.canonical_json().as_bytes()))
+    }
+}
+
+/// `{"axis": "inertia" | "mass" | "velocity"}`; not with a refinement (the refined points
+/// of a level are not lines).
+fn parse_continuation(path: &Path, v: &Value, refined: bool) -> Result<ParamAxis, SweepError> {
+    let obj = object(path, "continuation", v)?;
+    no_unknown(path, "continuation", obj, &["axis"])?;
+    if refined {
+        return Err(field_err(
+            path,
+            "continuation",
+            "a continuation sweep cannot be refined (leave out one of `refine`, `continuation`)",
+        ));
+    }
+    match obj.get("axis").and_then(Value::as_str) {
+        Some("inertia") => Ok(ParamAxis::Inertia),
+        Some("mass") => Ok(ParamAxis::Mass),
+        Some("velocity") => Ok(ParamAxis::Velocity),
+        Some(other) => Err(field_err(
+            path,
+            "continuation.axis",
+            format!("{other:?}: expected \"inertia\", \"mass\" or \"velocity\""),
+        )),
+        None => Err(field_err(
+            path,
+            "continuation.axis",
+            "missing (a string: \"inertia\", \"mass\" or \"velocity\")",
+        )),
     }
 }
 

@@ -1,6 +1,8 @@
 //! # peel-sweep: classify (I, m, V) points and sweep the I–m plane in parallel
 //!
 //! - [`classify()`]: one point → [`PointResult`] with its [`Class`] and evidence.
+//! - [`bifurcation`]: orbit diagrams along one parameter, walked up and down as a
+//!   continuation, resumable ([`bifurcation::run`]).
 //! - [`continuation`]: walking one parameter up and down, each point seeded by the last
 //!   one's final state ([`classify::classify_seeded`]).
 //! - [`definition`]: [`SweepDefinition`], read from a JSON file; its points and fingerprint.
@@ -37,11 +39,13 @@
 
 mod axis;
 mod class;
+pub mod bifurcation;
 pub mod classify;
 pub mod continuation;
 pub mod definition;
 mod error;
 mod fields;
+mod lines;
 mod lock;
 pub mod merge;
 pub mod parquet;
@@ -60,7 +64,8 @@ pub use classify::{classify, ClassifierSettings};
 pub use definition::{Axes, Axis, Range, SweepDefinition};
 pub use error::{ClassifyError, ErrorKind, SweepError};
 pub use merge::{merge, MergeReport};
-pub use result::{ExponentKind, PointError, PointResult};
-pub use runner::{run, run_until, run_with, Progress, RunOptions};
+pub use result::{Attractor, ExponentKind, PointError, PointResult};
+pub use lines::Seeded;
+pub use runner::{run, run_seeded, run_until, run_with, Progress, RunOptions};
 pub use shard::Shard;
 pub use summary::{ClassCounts, SweepSummary};

@@ -142,6 +142,29 @@ pub struct Attractor {
 }
 
 impl Attractor {
+    /// An attractor of class `c` with no numbers (for tests and synthetic classifiers).
+    pub fn of_class(c: Class) -> Attractor {
+        Attractor {
+            class: c,
+            exponents: vec![],
+            stderr: vec![],
+            exponent_kinds: vec![],
+            period: None,
+            section_points: None,
+            t_transient: 0.0,
+            starts: vec![],
+            final_state: [0.0; 4],
+            fingerprint: Fingerprint {
+                fixed_point: false,
+                values: vec![],
+                noise: vec![],
+                scale: vec![],
+            },
+            chain: vec![],
+            error: None,
+        }
+    }
+
     /// The attractor a classified run describes, reached from `start` at `final_state`.
     pub(crate) fn of(
         r: &PointResult,

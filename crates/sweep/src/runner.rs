@@ -36,6 +36,7 @@ use std::time::Instant;
 use peel_model::Params;
 use rayon::prelude::*;
 
+use crate::lines::{lines_of, walk_line, Seeded};
 use crate::lock::{self, WriterLock};
 use crate::refine::lattice::key_of;
 use crate::refine::{self, Batch};
@@ -111,11 +112,39 @@ where
     P: Fn(&Progress<'_>) + Sync,
 {
     let settings = def.classifier.clone();
-    run_with(
+    let seeded = |p: &Params, s: &ClassifierSettings, seed: Option<[f64; 4]>| {
+        classify::classify_seeded(p, s, seed)
+    };
+    let cancel = AtomicBool::new(false);
+    run_job(
         def,
         opts,
         move |p: &Params| classify(p, &settings),
+        Some(&seeded),
         progress,
+        &cancel,
+    )
+}
+
+/// [`run_with`] for a continuation sweep with a classifier that takes a seed (the
+/// neighbour's final state): `seeded(point, settings, seed)`, deterministic.
+pub fn run_seeded<P>(
+    def: &SweepDefinition,
+    opts: &RunOptions,
+    seeded: &Seeded<'_>,
+    progress: P,
+) -> Result<SweepSummary, SweepError>
+where
+    P: Fn(&Progress<'_>) + Sync,
+{
+    let settings = def.classifier.clone();
+    run_job(
+        def,
+        opts,
+        move |p: &Params| seeded(p, &settings, None),
+        Some(seeded),
+        progress,
+        &AtomicBool::new(false),
     )
 }
 
@@ -149,13 +178,32 @@ where
     F: Fn(&Params) -> PointResult + Sync,
     P: Fn(&Progress<'_>) + Sync,
 {
+    run_job(def, opts, classify_fn, None, progress, cancel)
+}
+
+/// The run, with a seeded classifier for a continuation sweep (without one, such a sweep's
+/// points are classified by `classify_fn`, seeds ignored: the synthetic classifiers).
+fn run_job<F, P>(
+    def: &SweepDefinition,
+    opts: &RunOptions,
+    classify_fn: F,
+    seeded: Option<&Seeded<'_>>,
+    progress: P,
+    cancel: &AtomicBool,
+) -> Result<SweepSummary, SweepError>
+where
+    F: Fn(&Params) -> PointResult + Sync,
+    P: Fn(&Progress<'_>) + Sync,
+{
     let start = Instant::now();
     let prepared = prepare(def, opts)?;
+    let unseeded = |p: &Params, _: &ClassifierSettings, _: Option<[f64; 4]>| classify_fn(p);
     let job = Job {
         def,
         opts,
         prepared: &prepared,
         classify_fn: &classify_fn,
+        seeded: seeded.unwrap_or(&unseeded),
         progress: &progress,
         cancel,
     };
@@ -195,6 +243,8 @@ struct Job<'a, F, P> {
     opts: &'a RunOptions,
     prepared: &'a Prepared,
     classify_fn: &'a F,
+    /// The classifier of a continuation sweep's lines.
+    seeded: &'a Seeded<'a>,
     progress: &'a P,
     /// Set by a front end to stop the run (no new point starts).
     cancel: &'a AtomicBool,
@@ -236,15 +286,23 @@ where
                 ..state.progress(None)
             });
         }
-        let (results, threads) = classify_pending(
-            &pending,
-            state,
-            self.opts.threads,
-            &self.def.classifier,
-            self.classify_fn,
-            self.progress,
-            self.cancel,
-        )?;
+        let (results, threads) = match self.def.continuation {
+            None => classify_pending(
+                &pending,
+                state,
+                self.opts.threads,
+                &self.def.classifier,
+                self.classify_fn,
+                self.progress,
+                self.cancel,
+            )?,
+            Some(axis) => {
+                let lines = lines_of(all, &pending, axis);
+                let pending: std::collections::HashSet<_> =
+                    pending.iter().map(|p| key_of(p)).collect();
+                classify_lines(&lines, &pending, state, self, self.opts.threads)?
+            }
+        };
         Ok(Batch {
             results,
             computed: pending.len(),
@@ -271,6 +329,12 @@ fn prepare(def: &SweepDefinition, opts: &RunOptions) -> Result<Prepared, SweepEr
     let dir = opts.out_dir.as_path();
     let fingerprint = def.fingerprint();
     let points_name = opts.points_name();
+    if def.continuation.is_some() && opts.shard.is_some() {
+        return Err(SweepError::ShardConflict {
+            path: dir.to_path_buf(),
+            message: "a continuation sweep runs its lines whole; it cannot be sharded".into(),
+        });
+    }
     if opts.force_new && opts.shard.is_some() {
         return Err(SweepError::ShardConflict {
             path: dir.to_path_buf(),
@@ -425,6 +489,73 @@ where
             let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
             g.record(r, line)?;
             progress(&g.progress(g.results.last()));
+            Ok::<(), ()>(())
+        })
+    });
+    let state = shared.into_inner().unwrap_or_else(|e| e.into_inner());
+    if let Some(e) = state.error {
+        return Err(e);
+    }
+    state.appender.finish()?;
+    Ok((state.results, pool.current_num_threads()))
+}
+
+/// Walks `lines` on a dedicated pool of `threads`, one line per task, appending the
+/// records of each line's `pending` points when the line is done.
+fn classify_lines<F, P>(
+    lines: &[Vec<Params>],
+    pending: &std::collections::HashSet<crate::refine::lattice::Key>,
+    state: State,
+    job: &Job<'_, F, P>,
+    threads: usize,
+) -> Result<(Vec<PointResult>, usize), SweepError>
+where
+    F: Fn(&Params) -> PointResult + Sync,
+    P: Fn(&Progress<'_>) + Sync,
+{
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("peel-sweep-{i}"))
+        .stack_size(16 << 20)
+        .build()
+        .map_err(|e| SweepError::ThreadPool {
+            threads,
+            message: e.to_string(),
+        })?;
+    let path = state.appender.path().to_path_buf();
+    let shared = Mutex::new(state);
+    let settings = &job.def.classifier;
+    let _ = pool.install(|| {
+        lines.par_iter().try_for_each(|line| {
+            if job.cancel.load(Ordering::Relaxed) {
+                let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
+                let (done, total) = (g.results.len(), g.total);
+                g.error.get_or_insert(SweepError::Interrupted {
+                    path: path.clone(),
+                    done,
+                    total,
+                });
+                return Err(());
+            }
+            let seeded = |p: &Params, s: &ClassifierSettings, seed: Option<[f64; 4]>| {
+                let start = Instant::now();
+                let mut r = catch_unwind(AssertUnwindSafe(|| (job.seeded)(p, s, seed)))
+                    .unwrap_or_else(|e| failed_record(p, s, ClassifyError::from_panic(&*e)));
+                (r.inertia, r.mass, r.velocity) = (p.inertia, p.mass, p.velocity);
+                r.wall_s = start.elapsed().as_secs_f64();
+                r
+            };
+            let records = walk_line(line, settings, &seeded);
+            let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
+            for (p, r) in line.iter().zip(records) {
+                if !pending.contains(&key_of(p)) {
+                    continue;
+                }
+                let r = json_safe(r);
+                let line = store::record_line(&r, &path);
+                g.record(r, line)?;
+                (job.progress)(&g.progress(g.results.last()));
+            }
             Ok::<(), ()>(())
         })
     });

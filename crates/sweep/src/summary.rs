@@ -18,7 +18,7 @@ use crate::{Class, PointResult};
 
 /// Points per class, for every class (zeros included).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct ClassCounts([usize; 8]);
+pub struct ClassCounts([usize; Class::ALL.len()]);
 
 fn class_index(c: Class) -> usize {
     Class::ALL
@@ -143,7 +143,7 @@ impl SweepSummary {
     /// The summary of a set of results (in any order).
     pub fn from_points(name: &str, fingerprint: &str, points: &[PointResult]) -> SweepSummary {
         let mut counts = ClassCounts::default();
-        let mut wall_class = [0.0f64; 8];
+        let mut wall_class = [0.0f64; Class::ALL.len()];
         let mut rows: Vec<VelocityRow> = Vec::new();
         let mut by_v: Vec<&PointResult> = points.iter().collect();
         by_v.sort_by(|a, b| a.velocity.total_cmp(&b.velocity));

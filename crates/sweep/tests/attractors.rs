@@ -11,7 +11,7 @@
 use peel_solver::problems::Bautin;
 use peel_solver::{Config, Rodas};
 use peel_sweep::classify::{Fingerprint, Survey};
-use peel_sweep::continuation::{steps, walk, Leg};
+use peel_sweep::continuation::{legs, walk, Leg};
 use peel_sweep::ClassifierSettings;
 
 const OMEGA: f64 = 2.0;
@@ -80,17 +80,19 @@ fn both_attractors_are_found_with_the_fractions_of_their_basins() {
 fn continuation_up_and_down_shows_the_hysteresis_interval() {
     // μ on a grid offset from both ends of the bistable interval [−1/4, 0].
     let mus: Vec<f64> = (0..20).map(|i| -0.475 + 0.05 * i as f64).collect();
-    let walk_steps = steps(&mus, true);
     let mut at_focus = vec![];
-    // Seeded from the previous end state, nudged by 1e-4 so that the origin's loss of
-    // stability shows (the tape's fixed point moves with the parameters and needs no nudge).
-    walk(&walk_steps, 0, Some([1e-4, 0.0]), |st, seed| {
-        let y = seed.copied().unwrap();
-        let (fp, end) = settle(&Bautin::new(st.value, OMEGA), [y[0] + 1e-4, y[1]]);
-        at_focus.push((st.leg, st.value, fp.fixed_point));
-        Ok::<_, ()>(end)
-    })
-    .unwrap();
+    // Each leg starts beside the focus; every step is seeded from the previous end state,
+    // nudged by 1e-4 so that the origin's loss of stability shows (the tape's fixed point
+    // moves with the parameters and needs no nudge).
+    for leg in legs(&mus, true) {
+        walk(&leg, 0, Some([1e-4, 0.0]), |st, seed| {
+            let y = seed.copied().unwrap();
+            let (fp, end) = settle(&Bautin::new(st.value, OMEGA), [y[0] + 1e-4, y[1]]);
+            at_focus.push((st.leg, st.value, fp.fixed_point));
+            Ok::<_, ()>(end)
+        })
+        .unwrap();
+    }
     let (lo, hi) = Bautin::BISTABLE;
     for &(leg, mu, focus) in &at_focus {
         // Up from the focus: the focus while it is stable (μ < 0). Down from the cycle: the

@@ -50,6 +50,7 @@ pub use evidence::{
 pub use attractors::{Fingerprint, Placed, Survey};
 pub use settings::ClassifierSettings;
 pub use starts::StartKind;
+
 pub use student_t::critical_value;
 pub use verdict::exponents_class;
 pub use windows::{Trend, WindowStats, STAT_NAMES};

@@ -34,6 +34,11 @@ pub(super) fn run(
         .into_iter()
         .chain(s.starts.iter().copied())
         .collect();
+    if kinds.is_empty() {
+        return Err(ClassifyError::Settings {
+            message: "classifier setting `starts` is empty and no seed is given".into(),
+        });
+    }
     let state = |kind| starts::state(ctx.model, kind, s.perturb, seed.unwrap_or_default());
     let mut survey = Survey::new(s.attractor_rel, s.attractor_z);
     let first = kinds[0];
@@ -49,7 +54,7 @@ pub(super) fn run(
         let outcome = other(ctx, st, kind, state(kind), &mut survey, &mut found, i);
         let chain = std::mem::replace(&mut ctx.ev, primary).chain;
         match outcome {
-            Ok(j) => told.push(format!("`{}` → {}", kind.as_str(), j + 1)),
+            Ok((j, how)) => told.push(format!("`{}` → {}{how}", kind.as_str(), j + 1)),
             Err(e) => {
                 told.push(format!("`{}` stopped ({e})", kind.as_str()));
                 told.extend(chain.last().map(|c| format!("(its last evidence: {c})")));
@@ -78,7 +83,8 @@ pub(super) fn run(
     Ok(())
 }
 
-/// One more start: the index of the attractor its run reached (a new one classified).
+/// One more start: the index of the attractor its run reached (a new one classified), and
+/// how it was told, if not by its fingerprint alone.
 fn other(
     ctx: &mut Ctx<'_>,
     st: &Stability,
@@ -87,13 +93,13 @@ fn other(
     survey: &mut Survey,
     found: &mut Vec<Attractor>,
     i: usize,
-) -> Result<usize, ClassifyError> {
+) -> Result<(usize, &'static str), ClassifyError> {
     let settled = settle(ctx, st, kind, y0)?;
     let (fp, y_end) = fingerprint_of(ctx, st, &settled);
     let j = match survey.place(fp.clone(), i) {
         Placed::Known(j) => {
             found[j].starts.push(kind);
-            return Ok(j);
+            return Ok((j, ""));
         }
         Placed::New(j) => j,
     };
@@ -107,12 +113,12 @@ fn other(
         survey.drop_last();
         survey.merge_into(k, i);
         found[k].starts.push(kind);
-        return Ok(k);
+        return Ok((k, " (classified: the same cycle by its period)"));
     }
     let mut a = Attractor::of(&r, kind, y_end, fp);
     a.chain = std::mem::take(&mut ctx.ev.chain);
     found.push(a);
-    Ok(j)
+    Ok((j, " (classified: a new attractor)"))
 }
 
 /// The fingerprint of where a run settled and the state it stood at.

@@ -20,6 +20,7 @@ pub struct ClassifierSettings {
     pub tangent_growth_cap: Option<f64>,
     /// The starts of a point's runs, in order (the first decides the point's fields; each
     /// other's run is classified in full only when it reaches an attractor not seen yet).
+    /// Empty only with a seed (a continuation's down leg).
     pub starts: Vec<StartKind>,
     /// Start `fixed_point`: the fixed point with `v` raised by this fraction.
     pub perturb: f64,
@@ -204,7 +205,9 @@ impl ClassifierSettings {
         let checks: [(&str, bool); 15] = [
             (
                 "starts",
-                !self.starts.is_empty() && !self.starts.contains(&StartKind::Seed),
+                self.starts.iter().all(|&k| {
+                    matches!(k, StartKind::FixedPoint | StartKind::Slip | StartKind::Stick)
+                }),
             ),
             ("attractor_rel", self.attractor_rel >= 0.0),
             ("attractor_z", self.attractor_z >= 0.0),

@@ -27,6 +27,11 @@ pub enum StartKind {
     Stick,
     /// A given state: a continuation's neighbour's final state.
     Seed,
+    /// In a continuation sweep's record: the up leg's seed (the lower neighbour's final
+    /// state) …
+    Up,
+    /// … and the down leg's (the upper neighbour's).
+    Down,
 }
 
 impl StartKind {
@@ -36,6 +41,8 @@ impl StartKind {
             StartKind::Slip => "slip",
             StartKind::Stick => "stick",
             StartKind::Seed => "seed",
+            StartKind::Up => "up",
+            StartKind::Down => "down",
         }
     }
 }
@@ -89,7 +96,7 @@ pub(super) fn state(model: &TapeModel, kind: StartKind, perturb: f64, seed: [f64
     };
     match kind {
         StartKind::FixedPoint => model.perturbed_start(perturb),
-        StartKind::Seed => seed,
+        StartKind::Seed | StartKind::Up | StartKind::Down => seed,
         StartKind::Slip => match extrema(f) {
             Some((v_max, v_min)) => {
                 let f_max = f.value(v_max).unwrap_or(fp[2] * k);

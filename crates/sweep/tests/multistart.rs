@@ -1,0 +1,84 @@
+//! Several starts per point on the tape: at a stable cycle every start reaches it, a
+//! fingerprint mismatch there is merged by the period, and a seeded run (a continuation's
+//! step) starts from its seed. Release-mode speed needed: `cargo test --profile ci`.
+
+use peel_model::Params;
+use peel_sweep::classify::{classify_seeded, StartKind};
+use peel_sweep::{classify, Class, ClassifierSettings, PointResult};
+
+/// (1e-2, 0.1, 4): a simple limit cycle (paper, Fig. 4(b),(d); results/paper-fig5).
+fn cycle_point() -> Params {
+    Params::new(1e-2, 0.1, 4.0).unwrap()
+}
+
+fn show(r: &PointResult) {
+    for l in &r.evidence.chain {
+        eprintln!("  {l}");
+    }
+}
+
+#[test]
+fn every_start_reaches_the_one_cycle() {
+    let r = classify(&cycle_point(), &ClassifierSettings::default());
+    show(&r);
+    assert_eq!(r.class, Class::Periodic);
+    assert_eq!(r.attractors.len(), 1, "{:?}", r.attractors);
+    let a = &r.attractors[0];
+    assert_eq!(
+        a.starts,
+        [StartKind::FixedPoint, StartKind::Slip, StartKind::Stick]
+    );
+    assert_eq!((a.class, a.period), (r.class, r.period));
+    assert!(!a.fingerprint.fixed_point && a.fingerprint.values.len() == 10);
+    let y = r.final_state.unwrap();
+    assert!(y[3] > 0.0 && y == a.final_state);
+    let said = r.evidence.chain.last().unwrap();
+    assert!(said.starts_with("Starts:") && !said.contains("classified"), "{said}");
+}
+
+#[test]
+fn a_fingerprint_mismatch_at_one_cycle_is_merged_by_its_period() {
+    // No allowance at all: the three runs' window statistics differ in their last digits,
+    // so each run is classified in full, and the period tells they found one cycle.
+    let s = ClassifierSettings {
+        attractor_rel: 0.0,
+        attractor_z: 0.0,
+        ..ClassifierSettings::default()
+    };
+    let r = classify(&cycle_point(), &s);
+    show(&r);
+    assert_eq!(r.class, Class::Periodic);
+    assert_eq!(r.attractors.len(), 1);
+    assert_eq!(r.attractors[0].starts.len(), 3);
+    let said = r.evidence.chain.last().unwrap();
+    assert_eq!(said.matches("the same cycle by its period").count(), 2, "{said}");
+}
+
+#[test]
+fn a_seeded_run_starts_from_its_seed() {
+    let one = ClassifierSettings {
+        starts: vec![StartKind::FixedPoint],
+        ..ClassifierSettings::default()
+    };
+    let first = classify(&cycle_point(), &one);
+    let seed = first.final_state.unwrap();
+    let r = classify_seeded(&cycle_point(), &one, Some(seed));
+    show(&r);
+    assert_eq!(r.class, Class::Periodic);
+    assert_eq!(r.attractors.len(), 1);
+    assert_eq!(
+        r.attractors[0].starts,
+        [StartKind::Seed, StartKind::FixedPoint]
+    );
+    let (p, q) = (first.period.unwrap(), r.period.unwrap());
+    assert!((p - q).abs() < 1e-6 * p, "{p} vs {q}");
+    assert!(r.evidence.chain[0].contains("start `seed`"), "{}", r.evidence.chain[0]);
+    // A seed among the settings' starts is refused by name.
+    let bad = ClassifierSettings {
+        starts: vec![StartKind::Seed],
+        ..one
+    };
+    let r = classify(&cycle_point(), &bad);
+    assert_eq!(r.class, Class::Failed);
+    assert!(r.error.unwrap().message.contains("`starts`"));
+}
