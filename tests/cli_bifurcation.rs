@@ -12,8 +12,25 @@ use common::{peel, stderr};
 /// (results/paper-fig5: periodic at m = 0.01 and 0.1), with short times: about 10 s.
 fn args(out: &Path) -> Vec<String> {
     [
-        "bifurcation", "-I", "1e-2", "-m", "0.02:0.1", "-V", "4", "--steps", "3", "--log",
-        "--both-ways", "--transient", "20", "--record", "10", "--lyapunov", "10", "-q", "-o",
+        "bifurcation",
+        "-I",
+        "1e-2",
+        "-m",
+        "0.02:0.1",
+        "-V",
+        "4",
+        "--steps",
+        "3",
+        "--log",
+        "--both-ways",
+        "--transient",
+        "20",
+        "--record",
+        "10",
+        "--lyapunov",
+        "10",
+        "-q",
+        "-o",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -39,18 +56,35 @@ fn both_legs_are_written_and_a_killed_run_resumes_to_the_same_file() {
     let out = common::tmp_dir("cli-bifurcation", "legs");
     let o = run(&out);
     assert!(o.status.success(), "{}", stderr(&o));
-    for f in ["bifurcation.json", "bifurcation.jsonl", "bifurcation.svg", "bifurcation.png"] {
+    for f in [
+        "bifurcation.json",
+        "bifurcation.jsonl",
+        "bifurcation.svg",
+        "bifurcation.png",
+    ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
     let r = records(&out);
     let walk: Vec<(String, u64)> = r
         .iter()
-        .map(|p| (p["leg"].as_str().unwrap().to_string(), p["index"].as_u64().unwrap()))
+        .map(|p| {
+            (
+                p["leg"].as_str().unwrap().to_string(),
+                p["index"].as_u64().unwrap(),
+            )
+        })
         .collect();
-    let expect: Vec<(String, u64)> = [("up", 0), ("up", 1), ("up", 2), ("down", 2), ("down", 1), ("down", 0)]
-        .iter()
-        .map(|(l, i)| (l.to_string(), *i))
-        .collect();
+    let expect: Vec<(String, u64)> = [
+        ("up", 0),
+        ("up", 1),
+        ("up", 2),
+        ("down", 2),
+        ("down", 1),
+        ("down", 0),
+    ]
+    .iter()
+    .map(|(l, i)| (l.to_string(), *i))
+    .collect();
     assert_eq!(walk, expect, "walk order: up, then down");
     let m = [0.02, 0.1f64.sqrt() * 0.02f64.sqrt(), 0.1];
     for p in &r {
@@ -60,7 +94,12 @@ fn both_legs_are_written_and_a_killed_run_resumes_to_the_same_file() {
         // 306.6 N, docs/model.md) widened by the overshoot, and a negative λ1.
         assert!(p["crossings"].as_u64().unwrap() > 100, "{p}");
         let sec = p["section"].as_array().unwrap();
-        assert!(!sec.is_empty() && sec.iter().all(|f| (200.0..400.0).contains(&f.as_f64().unwrap())));
+        assert!(
+            !sec.is_empty()
+                && sec
+                    .iter()
+                    .all(|f| (200.0..400.0).contains(&f.as_f64().unwrap()))
+        );
         assert!(p["lambda1"].as_f64().unwrap() < 0.0, "{p}");
         assert_eq!(p["band"], "periodic", "{p}");
         assert!(p["error"].is_null());
@@ -71,7 +110,13 @@ fn both_legs_are_written_and_a_killed_run_resumes_to_the_same_file() {
     // recorded final states and ends with the same bytes.
     let text = String::from_utf8(full.clone()).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    let torn = format!("{}\n{}\n{}\n{}", lines[0], lines[1], lines[3], &lines[4][..40]);
+    let torn = format!(
+        "{}\n{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        lines[3],
+        &lines[4][..40]
+    );
     fs::write(out.join("bifurcation.jsonl"), torn).unwrap();
     let o = run(&out);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -89,14 +134,34 @@ fn both_legs_are_written_and_a_killed_run_resumes_to_the_same_file() {
 fn exactly_one_parameter_is_a_range() {
     let out = common::tmp_dir("cli-bifurcation", "usage");
     let o = peel(&[
-        "bifurcation", "-I", "1e-3:1e-2", "-m", "0.01:0.1", "-V", "1", "-o",
+        "bifurcation",
+        "-I",
+        "1e-3:1e-2",
+        "-m",
+        "0.01:0.1",
+        "-V",
+        "1",
+        "-o",
         out.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("exactly one parameter"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("exactly one parameter"),
+        "{}",
+        stderr(&o)
+    );
     let o = peel(&["bifurcation", "-I", "1e-2", "-m", "0.01:x", "-V", "1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("not a number"), "{}", stderr(&o));
-    let o = peel(&["bifurcation", "-I", "1e-2", "-m", "-1:0.1", "-V", "1", "--log"]);
+    let o = peel(&[
+        "bifurcation",
+        "-I",
+        "1e-2",
+        "-m",
+        "-1:0.1",
+        "-V",
+        "1",
+        "--log",
+    ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }

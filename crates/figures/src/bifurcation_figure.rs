@@ -31,9 +31,17 @@ pub fn bifurcation_figure(def: &BifurcationDef, points: &[BifurcationPoint]) -> 
     let x_scale = if def.log { Scale::Log } else { Scale::Linear };
     let fixed = |name: &str, v: f64| format!("{name} = {v}");
     let others: Vec<String> = [
-        ("I", def.inertia, peel_sweep::bifurcation::ParamAxis::Inertia),
+        (
+            "I",
+            def.inertia,
+            peel_sweep::bifurcation::ParamAxis::Inertia,
+        ),
         ("m", def.mass, peel_sweep::bifurcation::ParamAxis::Mass),
-        ("V", def.velocity, peel_sweep::bifurcation::ParamAxis::Velocity),
+        (
+            "V",
+            def.velocity,
+            peel_sweep::bifurcation::ParamAxis::Velocity,
+        ),
     ]
     .iter()
     .filter(|(_, _, a)| *a != def.axis)
@@ -85,8 +93,12 @@ pub fn bifurcation_figure(def: &BifurcationDef, points: &[BifurcationPoint]) -> 
             .filter_map(|p| p.lambda1.map(|l| (p.value, l)))
             .collect();
         if !marks.is_empty() {
-            lyap.series
-                .push(Series::new(band.as_str(), band_colour(band), Style::Dots(3), marks));
+            lyap.series.push(Series::new(
+                band.as_str(),
+                band_colour(band),
+                Style::Dots(3),
+                marks,
+            ));
         }
     }
     let xs: Vec<f64> = points.iter().map(|p| p.value).collect();
@@ -102,7 +114,11 @@ pub fn bifurcation_figure(def: &BifurcationDef, points: &[BifurcationPoint]) -> 
         ));
     }
     let mut f = Figure::new(
-        format!("Bifurcation diagram along {}, {}", def.axis.symbol(), others.join(", ")),
+        format!(
+            "Bifurcation diagram along {}, {}",
+            def.axis.symbol(),
+            others.join(", ")
+        ),
         vec![vec![orbit], vec![lyap]],
     );
     f.width = 1000;

@@ -38,9 +38,9 @@ use serde_json::Value;
 
 use crate::axis::parse_axis;
 pub use crate::axis::{Axis, Range, MAX_AXIS_VALUES};
+use crate::bifurcation::ParamAxis;
 use crate::fields::{field_err, no_unknown, object, parse_json, read_text, type_name};
 use crate::refine::{parse_refine, Refine};
-use crate::bifurcation::ParamAxis;
 use crate::settings::parse_settings;
 use crate::{ClassifierSettings, SweepError};
 
@@ -79,12 +79,20 @@ pub struct SweepDefinition {
     /// Refinement of the grid where the classes change; the axes are then its coarse level.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub refine: Option<Refine>,
-    /// A continuation sweep: the lines along this axis walked up and down, each point
-    /// seeded by its neighbour's final state (`{"continuation": {"axis": "mass"}}`).
-    pub continuation: Option<ParamAxis>,
+    /// A continuation sweep: the lines along an axis walked up and down, each point
+    /// seeded by its neighbour's final state (see `lines`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub continuation: Option<Continuation>,
     /// Where the definition was read from (for messages); not part of the definition.
     #[serde(skip)]
     pub origin: PathBuf,
+}
+
+/// `"continuation": {"axis": "mass"}`: the axis whose lines are walked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
+pub struct Continuation {
+    pub axis: ParamAxis,
 }
 
 /// Only safe characters, since the name becomes a directory name.
@@ -128,7 +136,14 @@ impl SweepDefinition {
             path,
             "",
             obj,
-            &["name", "axes", "classifier", "output", "refine", "continuation"],
+            &[
+                "name",
+                "axes",
+                "classifier",
+                "output",
+                "refine",
+                "continuation",
+            ],
         )?;
         let name = match obj.get("name") {
             None => return Err(field_err(path, "name", "missing")),
@@ -200,7 +215,8 @@ impl SweepDefinition {
             def.refine = Some(parse_refine(path, "refine", v, axes, n)?);
         }
         if let Some(v) = obj.get("continuation").filter(|v| !v.is_null()) {
-            def.continuation = Some(parse_continuation(path, v, def.refine.is_some())?);
+            let axis = parse_continuation(path, v, def.refine.is_some())?;
+            def.continuation = Some(Continuation { axis });
         }
         Ok(def)
     }

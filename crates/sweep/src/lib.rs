@@ -30,7 +30,9 @@
 //! `fields` helpers) and the `refine` object's reader; `refine`'s lattice, rule and plan
 //! use the definition and results, `summary` the plan's summary; `store` the definition,
 //! results and summary; `shard` the store; `refine`'s step the store and the shards;
-//! `merge` the shards, the store, the plan and the `lock`; `runner` all of them. `table` uses the
+//! `merge` the shards, the store, the plan and the `lock`; `continuation` stands alone (the
+//! walk), `bifurcation` uses it and the error type (the definition takes its `ParamAxis`),
+//! `lines` the classifier and the results; `runner` all of them. `table` uses the
 //! results; `parquet` the table and the store; `schema` the definition, results and
 //! summary (the settings' schema is `result`'s, beside the settings every record holds).
 //!
@@ -38,8 +40,8 @@
 //! called by the front end after [`run()`] or [`merge()`].
 
 mod axis;
-mod class;
 pub mod bifurcation;
+mod class;
 pub mod classify;
 pub mod continuation;
 pub mod definition;
@@ -63,9 +65,9 @@ pub use class::Class;
 pub use classify::{classify, ClassifierSettings};
 pub use definition::{Axes, Axis, Range, SweepDefinition};
 pub use error::{ClassifyError, ErrorKind, SweepError};
+pub use lines::Seeded;
 pub use merge::{merge, MergeReport};
 pub use result::{Attractor, ExponentKind, PointError, PointResult};
-pub use lines::Seeded;
 pub use runner::{run, run_seeded, run_until, run_with, Progress, RunOptions};
 pub use shard::Shard;
 pub use summary::{ClassCounts, SweepSummary};

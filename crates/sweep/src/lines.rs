@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 use peel_model::Params;
 
 use crate::bifurcation::ParamAxis;
-use crate::classify::{Survey, StartKind};
+use crate::classify::{StartKind, Survey};
 use crate::{Class, ClassifierSettings, PointResult};
 
 /// A classifier that takes a seed: `classify_seeded` or a synthetic one.
@@ -137,7 +137,11 @@ pub fn merge_legs(
     }
     up.stats += down.stats;
     up.wall_s += down.wall_s;
-    let real = up.attractors.iter().filter(|a| a.class != Class::Failed).count();
+    let real = up
+        .attractors
+        .iter()
+        .filter(|a| a.class != Class::Failed)
+        .count();
     if real > 1 {
         up.class = Class::Multistable;
     }

@@ -296,8 +296,8 @@ where
                 self.progress,
                 self.cancel,
             )?,
-            Some(axis) => {
-                let lines = lines_of(all, &pending, axis);
+            Some(c) => {
+                let lines = lines_of(all, &pending, c.axis);
                 let pending: std::collections::HashSet<_> =
                     pending.iter().map(|p| key_of(p)).collect();
                 classify_lines(&lines, &pending, state, self, self.opts.threads)?

@@ -55,7 +55,9 @@ fn both_attractors_are_found_with_the_fractions_of_their_basins() {
     // Starts at radii R (i + 1/2)/N, at golden-angle directions: those inside r− belong to
     // the focus, so its predicted fraction is #{i : R (i + 1/2)/N < r−} / N.
     let (n, big_r) = (40usize, 1.2);
-    let radii: Vec<f64> = (0..n).map(|i| big_r * (i as f64 + 0.5) / n as f64).collect();
+    let radii: Vec<f64> = (0..n)
+        .map(|i| big_r * (i as f64 + 0.5) / n as f64)
+        .collect();
     let predicted_focus = radii.iter().filter(|&&r| r < r_lo).count();
     assert_eq!(predicted_focus, 15);
     let d = ClassifierSettings::default();
@@ -73,7 +75,11 @@ fn both_attractors_are_found_with_the_fractions_of_their_basins() {
     assert!((survey.fractions()[cycle] - 25.0 / 40.0).abs() < 1e-12);
     // The cycle's fingerprint is its radius, r+ = √s+.
     let f = survey.fingerprint(cycle);
-    assert!((f.values[0] - r_hi).abs() < 1e-6, "{} vs {r_hi}", f.values[0]);
+    assert!(
+        (f.values[0] - r_hi).abs() < 1e-6,
+        "{} vs {r_hi}",
+        f.values[0]
+    );
 }
 
 #[test]

@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use peel_model::Params;
 use peel_sweep::classify::{Fingerprint, StartKind};
-use peel_sweep::store::{read_points, POINTS_FILE};
+use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE};
 use peel_sweep::{
     run_seeded, Attractor, Class, ClassifierSettings, PointResult, RunOptions, SweepDefinition,
 };
@@ -19,7 +19,9 @@ use peel_sweep::{
 const FOLD: f64 = -0.5;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("continuation").join(name);
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("continuation")
+        .join(name);
     let _ = fs::remove_dir_all(&d);
     fs::create_dir_all(d.parent().unwrap()).unwrap();
     d
@@ -51,8 +53,16 @@ fn bautin(p: &Params, s: &ClassifierSettings, seed: Option<[f64; 4]>) -> PointRe
         Some(_) => mu > FOLD,
     };
     let mut r = PointResult::empty(p, s);
-    let mut a = Attractor::of_class(if on_cycle { Class::Periodic } else { Class::FixedPoint });
-    a.starts = vec![if seed.is_some() { StartKind::Seed } else { StartKind::FixedPoint }];
+    let mut a = Attractor::of_class(if on_cycle {
+        Class::Periodic
+    } else {
+        Class::FixedPoint
+    });
+    a.starts = vec![if seed.is_some() {
+        StartKind::Seed
+    } else {
+        StartKind::FixedPoint
+    }];
     a.final_state = [if on_cycle { 1.0 } else { 0.0 }, 0.0, 0.0, 1.0];
     a.fingerprint = if on_cycle {
         a.period = Some(1.0);
@@ -105,10 +115,22 @@ fn up_and_down_legs_disagree_on_the_hysteresis_interval() {
             // Up from the focus, down from the cycle.
             let (f, c) = (&r.attractors[0], &r.attractors[1]);
             assert_eq!((f.class, c.class), (Class::FixedPoint, Class::Periodic));
-            assert_eq!((f.starts.as_slice(), c.starts.as_slice()), (&[StartKind::Up][..], &[StartKind::Down][..]));
+            assert_eq!(
+                (f.starts.as_slice(), c.starts.as_slice()),
+                (&[StartKind::Up][..], &[StartKind::Down][..])
+            );
         }
     }
-    assert_eq!(summary.counts.get(Class::Multistable), 2 * 5, "μ = −0.45 … −0.05 on both lines");
+    assert_eq!(
+        summary.counts.get(Class::Multistable),
+        2 * 5,
+        "μ = −0.45 … −0.05 on both lines"
+    );
+    // sweep.json holds the definition, continuation included, and reads back to it.
+    let sf = read_sweep_file(&dir).unwrap();
+    let again = SweepDefinition::from_json_str(&sf.definition.to_string(), "sweep.json").unwrap();
+    assert_eq!(again.fingerprint(), def.fingerprint());
+    assert_eq!(again.continuation, def.continuation);
     // The same file with one thread, and after a kill that left half the points.
     let one = tmp("one");
     run_seeded(&def, &opts(&one, 1), &bautin, |_: &_| {}).unwrap();
@@ -116,7 +138,13 @@ fn up_and_down_legs_disagree_on_the_hysteresis_interval() {
         read_points(&d.join(POINTS_FILE))
             .unwrap()
             .iter()
-            .map(|r| serde_json::to_string(&PointResult { wall_s: 0.0, ..r.clone() }).unwrap())
+            .map(|r| {
+                serde_json::to_string(&PointResult {
+                    wall_s: 0.0,
+                    ..r.clone()
+                })
+                .unwrap()
+            })
             .collect::<Vec<_>>()
     };
     assert_eq!(text(&dir), text(&one));

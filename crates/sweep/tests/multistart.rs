@@ -33,7 +33,10 @@ fn every_start_reaches_the_one_cycle() {
     let y = r.final_state.unwrap();
     assert!(y[3] > 0.0 && y == a.final_state);
     let said = r.evidence.chain.last().unwrap();
-    assert!(said.starts_with("Starts:") && !said.contains("classified"), "{said}");
+    assert!(
+        said.starts_with("Starts:") && !said.contains("classified"),
+        "{said}"
+    );
 }
 
 #[test]
@@ -51,7 +54,11 @@ fn a_fingerprint_mismatch_at_one_cycle_is_merged_by_its_period() {
     assert_eq!(r.attractors.len(), 1);
     assert_eq!(r.attractors[0].starts.len(), 3);
     let said = r.evidence.chain.last().unwrap();
-    assert_eq!(said.matches("the same cycle by its period").count(), 2, "{said}");
+    assert_eq!(
+        said.matches("the same cycle by its period").count(),
+        2,
+        "{said}"
+    );
 }
 
 #[test]
@@ -72,7 +79,11 @@ fn a_seeded_run_starts_from_its_seed() {
     );
     let (p, q) = (first.period.unwrap(), r.period.unwrap());
     assert!((p - q).abs() < 1e-6 * p, "{p} vs {q}");
-    assert!(r.evidence.chain[0].contains("start `seed`"), "{}", r.evidence.chain[0]);
+    assert!(
+        r.evidence.chain[0].contains("start `seed`"),
+        "{}",
+        r.evidence.chain[0]
+    );
     // A seed among the settings' starts is refused by name.
     let bad = ClassifierSettings {
         starts: vec![StartKind::Seed],

@@ -12,8 +12,8 @@ use peel_sweep::refine::{same_region, Known, Plan, Stop};
 use peel_sweep::runner::failed_record;
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE};
 use peel_sweep::{
-    run_with, Attractor, Class, ClassifierSettings, ClassifyError, PointResult, Progress, RunOptions,
-    SweepDefinition, SweepSummary,
+    run_with, Attractor, Class, ClassifierSettings, ClassifyError, PointResult, Progress,
+    RunOptions, SweepDefinition, SweepSummary,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -314,10 +314,7 @@ fn multistable_corners_agree_when_the_same_classes_coexist() {
     let p = Params::new(1e-3, 1e-2, 1.0).unwrap();
     let with = |classes: &[Class]| {
         let mut r = result(&p, Class::Multistable);
-        r.attractors = classes
-            .iter()
-            .map(|&c| Attractor::of_class(c))
-            .collect();
+        r.attractors = classes.iter().map(|&c| Attractor::of_class(c)).collect();
         r
     };
     let (pc, pp) = (
@@ -325,7 +322,10 @@ fn multistable_corners_agree_when_the_same_classes_coexist() {
         with(&[Class::Chaotic, Class::Periodic]),
     );
     assert!(same_region(&pc, &pp), "the order found does not matter");
-    assert!(!same_region(&pc, &with(&[Class::Periodic, Class::LongPeriodic])));
+    assert!(!same_region(
+        &pc,
+        &with(&[Class::Periodic, Class::LongPeriodic])
+    ));
     assert!(!same_region(&pc, &result(&p, Class::Periodic)));
 }
 

@@ -64,8 +64,14 @@ impl Problem<2> for Bautin {
         let (g, dg) = (self.g(s), 1.0 - 2.0 * s);
         // ∂(x g)/∂x = g + x g'(s) 2x, and so on.
         *jac = [
-            [g + 2.0 * y[0] * y[0] * dg, 2.0 * y[0] * y[1] * dg - self.omega],
-            [2.0 * y[0] * y[1] * dg + self.omega, g + 2.0 * y[1] * y[1] * dg],
+            [
+                g + 2.0 * y[0] * y[0] * dg,
+                2.0 * y[0] * y[1] * dg - self.omega,
+            ],
+            [
+                2.0 * y[0] * y[1] * dg + self.omega,
+                g + 2.0 * y[1] * y[1] * dg,
+            ],
         ];
         Ok(())
     }

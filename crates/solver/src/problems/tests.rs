@@ -259,7 +259,9 @@ fn invariants_and_reference_data_are_consistent() {
     // Bautin's cycles are the roots of g: r− = √0.2, r+ = √0.8 at μ = −0.16 (1 + 4μ = 0.36);
     // past the fold only the focus, past the Hopf point only the outer cycle.
     let (lo, hi) = Bautin::new(-0.16, 1.0).cycle_radii();
-    assert!((lo.unwrap() - 0.2f64.sqrt()).abs() < 1e-15 && (hi.unwrap() - 0.8f64.sqrt()).abs() < 1e-15);
+    assert!(
+        (lo.unwrap() - 0.2f64.sqrt()).abs() < 1e-15 && (hi.unwrap() - 0.8f64.sqrt()).abs() < 1e-15
+    );
     assert_eq!(Bautin::new(-0.3, 1.0).cycle_radii(), (None, None));
     assert!(Bautin::new(0.1, 1.0).cycle_radii().0.is_none());
     // The scaled and unscaled van der Pol references are the same point.

@@ -153,12 +153,24 @@ impl BifurcationDef {
     pub fn invalid(&self) -> Option<String> {
         let pos = |x: f64| x.is_finite() && x > 0.0;
         let checks = [
-            ("from", self.from.is_finite() && (!self.log || self.from > 0.0)),
-            ("to", self.to.is_finite() && self.to != self.from && (!self.log || self.to > 0.0)),
+            (
+                "from",
+                self.from.is_finite() && (!self.log || self.from > 0.0),
+            ),
+            (
+                "to",
+                self.to.is_finite() && self.to != self.from && (!self.log || self.to > 0.0),
+            ),
             ("steps", self.steps >= 2),
             ("record", pos(self.record)),
-            ("transient", self.transient.is_finite() && self.transient >= 0.0),
-            ("lyapunov", self.lyapunov.is_finite() && self.lyapunov >= 0.0),
+            (
+                "transient",
+                self.transient.is_finite() && self.transient >= 0.0,
+            ),
+            (
+                "lyapunov",
+                self.lyapunov.is_finite() && self.lyapunov >= 0.0,
+            ),
             ("rtol", pos(self.rtol)),
             ("atol", pos(self.atol)),
             ("tangent_tol", pos(self.tangent_tol)),

@@ -52,7 +52,10 @@ pub fn run(
                 sc.spawn(move || run_leg(def, steps, done, out, path, progress, total, stop))
             })
             .collect();
-        handles.into_iter().map(|h| h.join().expect("a leg panicked")).collect()
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a leg panicked"))
+            .collect()
     });
     results.into_iter().collect::<Result<Vec<()>, _>>()?;
     let mut all = read_points(&path)?;

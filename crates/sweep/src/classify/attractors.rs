@@ -178,6 +178,9 @@ mod tests {
         assert!((noisy.noise[0] - 0.04).abs() < 1e-12);
         assert!(a.same_attractor(&noisy, 0.01, 1.0));
         let rest = Fingerprint::fixed_point(&[1.0], 1e-3);
-        assert!(!a.same_attractor(&rest, 1.0, 1.0), "a fixed point is not a cycle");
+        assert!(
+            !a.same_attractor(&rest, 1.0, 1.0),
+            "a fixed point is not a cycle"
+        );
     }
 }

@@ -43,11 +43,11 @@ use peel_lyapunov::Floquet;
 use peel_model::{Params, Stability, TapeModel};
 use peel_solver::{Config, Stats};
 
+pub use attractors::{Fingerprint, Placed, Survey};
 pub use evidence::{
     Evidence, ExponentEvidence, Indication, IndicatorEvidence, Look, PeriodEvidence,
     RecheckEvidence, StabilityEvidence, TransientEvidence,
 };
-pub use attractors::{Fingerprint, Placed, Survey};
 pub use settings::ClassifierSettings;
 pub use starts::StartKind;
 
@@ -104,7 +104,15 @@ pub fn classify_seeded(
     let mut r = PointResult::empty(params, settings);
     let mut stats = Stats::default();
     let mut evidence = Evidence::default();
-    if let Err(e) = run(params, settings, seed, &mut r, started, &mut stats, &mut evidence) {
+    if let Err(e) = run(
+        params,
+        settings,
+        seed,
+        &mut r,
+        started,
+        &mut stats,
+        &mut evidence,
+    ) {
         r.class = if matches!(e, ClassifyError::WallBudget { .. }) {
             Class::Undecided
         } else {

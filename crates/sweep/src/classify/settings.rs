@@ -206,7 +206,10 @@ impl ClassifierSettings {
             (
                 "starts",
                 self.starts.iter().all(|&k| {
-                    matches!(k, StartKind::FixedPoint | StartKind::Slip | StartKind::Stick)
+                    matches!(
+                        k,
+                        StartKind::FixedPoint | StartKind::Slip | StartKind::Stick
+                    )
                 }),
             ),
             ("attractor_rel", self.attractor_rel >= 0.0),

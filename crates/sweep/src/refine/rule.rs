@@ -9,7 +9,9 @@ use crate::{Class, PointResult};
 /// Two `multistable` points lie in one region when the same classes coexist at both (the
 /// sets of their attractors' classes are equal).
 pub fn same_region(a: &PointResult, b: &PointResult) -> bool {
-    decided(a.class) && a.class == b.class && (a.class != Class::Multistable || coexisting(a) == coexisting(b))
+    decided(a.class)
+        && a.class == b.class
+        && (a.class != Class::Multistable || coexisting(a) == coexisting(b))
 }
 
 /// The classes of a point's attractors, as a sorted set.
