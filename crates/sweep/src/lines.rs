@@ -85,7 +85,7 @@ pub(crate) fn walk_line(
 
 /// One record from a point's up-leg and down-leg records: the up leg's fields, the
 /// attractors of both (a down-leg attractor matching an up-leg one by fingerprint, or by
-/// class and period for a cycle, joins it), the seeds' starts renamed `up` and `down`,
+/// its numbers ([`crate::Attractor::same_by_numbers`]), joins it), the seeds' starts renamed `up` and `down`,
 /// `multistable` with two or more attractors, the work of both.
 pub fn merge_legs(
     mut up: PointResult,
@@ -112,10 +112,10 @@ pub fn merge_legs(
         survey.place(a.fingerprint.clone(), i);
     }
     for a in down.attractors {
-        let same_cycle = up.attractors.iter().position(|b| {
-            b.class == a.class
-                && matches!((a.period, b.period), (Some(p), Some(q)) if (p - q).abs() <= 1e-3 * q)
-        });
+        let same_cycle = up
+            .attractors
+            .iter()
+            .position(|b| b.same_by_numbers(&a).is_some());
         let known = match survey.place(a.fingerprint.clone(), usize::MAX) {
             crate::classify::Placed::Known(j) => Some(j),
             crate::classify::Placed::New(_) => {

@@ -142,6 +142,36 @@ pub struct Attractor {
 }
 
 impl Attractor {
+    /// Whether `other`, of the same class, is this attractor by its numbers, and how told:
+    /// cycles by their periods (within `1e-3` relative), others by their measured exponents
+    /// (every pair within three combined standard errors). `None` for different classes, or
+    /// where there are no numbers to compare.
+    pub fn same_by_numbers(&self, other: &Attractor) -> Option<&'static str> {
+        if self.class != other.class {
+            return None;
+        }
+        if let (Some(p), Some(q)) = (self.period, other.period) {
+            return ((p - q).abs() <= 1e-3 * p)
+                .then_some(" (classified: the same cycle by its period)");
+        }
+        let measured = |a: &Attractor| -> Vec<(f64, f64)> {
+            a.exponents
+                .iter()
+                .zip(&a.stderr)
+                .zip(&a.exponent_kinds)
+                .filter(|(_, k)| **k == ExponentKind::Measured)
+                .map(|((e, s), _)| (*e, *s))
+                .collect()
+        };
+        let (x, y) = (measured(self), measured(other));
+        let agree = !x.is_empty()
+            && x.len() == y.len()
+            && x.iter()
+                .zip(&y)
+                .all(|(a, b)| (a.0 - b.0).abs() <= 3.0 * a.1.hypot(b.1));
+        agree.then_some(" (classified: the same attractor by its exponents)")
+    }
+
     /// An attractor of class `c` with no numbers (for tests and synthetic classifiers).
     pub fn of_class(c: Class) -> Attractor {
         Attractor {

@@ -93,3 +93,38 @@ fn a_seeded_run_starts_from_its_seed() {
     assert_eq!(r.class, Class::Failed);
     assert!(r.error.unwrap().message.contains("`starts`"));
 }
+
+#[test]
+fn attractors_of_one_class_are_merged_by_their_numbers() {
+    use peel_sweep::{Attractor, ExponentKind};
+    // (1e-2, 0.1, 1) and (1e-3, 0.1, 1) of results/paper-fig5: λ1 = 4.44 ± 0.16 and
+    // 6.20 ± 0.12 1/s.
+    let chaotic = |l1: f64, se1: f64| {
+        let mut a = Attractor::of_class(Class::Chaotic);
+        a.exponents = vec![l1, 0.16, 0.0];
+        a.stderr = vec![se1, 0.13, 0.0];
+        a.exponent_kinds = vec![
+            ExponentKind::Measured,
+            ExponentKind::Measured,
+            ExponentKind::ExactZero,
+        ];
+        a
+    };
+    let a = chaotic(4.44, 0.16);
+    assert!(a
+        .same_by_numbers(&chaotic(4.38, 0.04))
+        .unwrap()
+        .contains("exponents"));
+    assert!(a.same_by_numbers(&chaotic(6.20, 0.12)).is_none());
+    let mut cycle = Attractor::of_class(Class::Periodic);
+    cycle.period = Some(0.0320);
+    let mut other = cycle.clone();
+    other.period = Some(0.0640);
+    assert!(
+        cycle.same_by_numbers(&other).is_none(),
+        "a cycle of twice the period"
+    );
+    other.period = Some(0.03201);
+    assert!(cycle.same_by_numbers(&other).unwrap().contains("period"));
+    assert!(a.same_by_numbers(&cycle).is_none(), "another class");
+}

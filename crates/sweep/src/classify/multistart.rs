@@ -4,9 +4,11 @@
 //! point's fields; every attractor goes into `attractors`, with the starts that reached it;
 //! two or more make the point `multistable`.
 //!
-//! A fingerprint mismatch can come from a transient that never passed its trend test; so a
-//! new attractor that is a cycle of the same class and period (to `1e-3` relative) as one
-//! already found is merged into it after its classification.
+//! A fingerprint mismatch can come from a transient that never passed its trend test, or
+//! from window means noisier than their scatter says (a torus's slow beat); so a new
+//! attractor is merged after its classification into one already found of the same class
+//! whose numbers agree ([`Attractor::same_by_numbers`]: a cycle's period to `1e-3`, or
+//! every measured exponent within three combined standard errors).
 //!
 //! The first start's failure fails the point as before. Another start's failure leaves the
 //! point's class to the attractors found, with the error recorded as the point's `error` and
@@ -105,17 +107,17 @@ fn other(
     };
     let mut r = PointResult::empty(ctx.model.params(), ctx.s);
     decide(ctx, st, &settled, &mut r)?;
-    let same_cycle = |a: &Attractor| {
-        a.class == r.class
-            && matches!((a.period, r.period), (Some(p), Some(q)) if (p - q).abs() <= 1e-3 * p)
-    };
-    if let Some(k) = found.iter().position(same_cycle) {
+    let mut a = Attractor::of(&r, kind, y_end, fp);
+    if let Some((k, how)) = found
+        .iter()
+        .enumerate()
+        .find_map(|(k, b)| b.same_by_numbers(&a).map(|how| (k, how)))
+    {
         survey.drop_last();
         survey.merge_into(k, i);
         found[k].starts.push(kind);
-        return Ok((k, " (classified: the same cycle by its period)"));
+        return Ok((k, how));
     }
-    let mut a = Attractor::of(&r, kind, y_end, fp);
     a.chain = std::mem::take(&mut ctx.ev.chain);
     found.push(a);
     Ok((j, " (classified: a new attractor)"))
