@@ -61,8 +61,8 @@ sweep-paper:
 # (results/paper/bifurcation-V4, -V1; REPRODUCTION.md, claim 7). About an hour of CPU each
 # on 2 cores, most of it at m < 1e-3; resumable.
 paper-bifurcations:
-    cargo run --release -- bifurcation -I 1e-2 -m 1e-4:0.1 -V 4 --steps 31 --log --both-ways --transient 150 --record 50 --lyapunov 50 -o results/paper/bifurcation-V4
-    cargo run --release -- bifurcation -I 1e-2 -m 1e-4:0.1 -V 1 --steps 25 --log --both-ways --transient 150 --record 50 --lyapunov 50 -o results/paper/bifurcation-V1
+    cargo run --release -- bifurcation -I 1e-2 -m 1e-4:0.1 -V 4 --steps 16 --log --both-ways --transient 100 --first-transient 600 --record 30 --lyapunov 30 -o results/paper/bifurcation-V4
+    cargo run --release -- bifurcation -I 1e-2 -m 1e-4:0.1 -V 1 --steps 16 --log --both-ways --transient 100 --first-transient 600 --record 30 --lyapunov 30 -o results/paper/bifurcation-V1
 
 # The paper's figures at full length into results/paper/ (Figs. 1(b)–4 and the return maps;
 # Fig. 5 from results/paper-fig5, run `just sweep-paper` first). About 2 minutes on 2 cores

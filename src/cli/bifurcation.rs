@@ -39,9 +39,12 @@ pub struct BifurcationArgs {
     /// The state variable recorded at the upward crossings of v = V.
     #[arg(long, value_enum, default_value_t = VariableArg::Force)]
     pub variable: VariableArg,
-    /// State-only transient at every value (s).
+    /// State-only transient at every value seeded by its neighbour (s).
     #[arg(long, default_value_t = 200.0)]
     pub transient: f64,
+    /// State-only transient at each leg's first value, from the perturbed fixed point (s).
+    #[arg(long, default_value_t = 600.0)]
+    pub first_transient: f64,
     /// Time over which the section is recorded (s).
     #[arg(long, default_value_t = 100.0)]
     pub record: f64,
@@ -122,6 +125,7 @@ impl BifurcationArgs {
                 VariableArg::V => Variable::V,
             },
             transient: self.transient,
+            first_transient: self.first_transient,
             record: self.record,
             lyapunov: self.lyapunov,
             rtol: self.rtol,

@@ -133,8 +133,11 @@ pub struct BifurcationDef {
     pub mass: f64,
     pub velocity: f64,
     pub variable: Variable,
-    /// State-only time before recording (s), at every value.
+    /// State-only time before recording (s), at every value seeded by its neighbour …
     pub transient: f64,
+    /// … and at each leg's first value, which starts from the perturbed fixed point and may
+    /// need longer (a slow spiral: 260 s at (1e-2, 1e-4, 4)).
+    pub first_transient: f64,
     /// Time over which the section is recorded (s).
     pub record: f64,
     /// Time over which `λ1` is measured after the record (s); 0: not measured.

@@ -46,9 +46,9 @@ fn fill(
 ) -> Result<(), String> {
     let params = def.params_at(step.value).map_err(|e| e.to_string())?;
     let model = TapeModel::new(params).map_err(|e| e.to_string())?;
-    let start = match seed {
-        Some(y) if y[3] > 0.0 && y.iter().all(|x| x.is_finite()) => y,
-        _ => model.perturbed_start(def.perturb),
+    let (start, first) = match seed {
+        Some(y) if y[3] > 0.0 && y.iter().all(|x| x.is_finite()) => (y, false),
+        _ => (model.perturbed_start(def.perturb), true),
     };
     p.final_state = start;
     let cfg = Config::default()
@@ -56,7 +56,7 @@ fn fill(
         .with_atol(def.atol)
         .with_tangent_tol(def.tangent_tol, def.tangent_tol)
         .with_max_steps(u64::MAX);
-    let (v_span, end) = record(def, &model, &cfg, start, p)?;
+    let (v_span, end) = record(def, &model, &cfg, start, first, p)?;
     p.final_state = end;
     if v_span < 1e-5 * params.velocity {
         let st = model.stability().map_err(|e| e.to_string())?;
@@ -89,23 +89,29 @@ fn fill(
     Ok(())
 }
 
-/// Transient, then the section over `def.record`: the span of `v` over the record and the
-/// end state.
+/// Transient (`first_transient` for a leg's `first` point), then the section over
+/// `def.record`: the span of `v` over the record and the end state.
 fn record(
     def: &BifurcationDef,
     model: &TapeModel,
     cfg: &Config,
     start: [f64; 4],
+    first: bool,
     p: &mut BifurcationPoint,
 ) -> Result<(f64, [f64; 4]), String> {
     let err = |e: peel_solver::SolverError| e.to_string();
     let k = model.params().constants.k;
     let v_sec = model.params().velocity;
     let mut s = Rodas::new(model, cfg.clone(), 0.0, start).map_err(err)?;
-    if def.transient > 0.0 {
-        s.integrate_to(def.transient).map_err(err)?;
+    let transient = if first {
+        def.first_transient
+    } else {
+        def.transient
+    };
+    if transient > 0.0 {
+        s.integrate_to(transient).map_err(err)?;
     }
-    s.set_stop_time(def.transient + def.record).map_err(err)?;
+    s.set_stop_time(transient + def.record).map_err(err)?;
     let mut ev = EventDetector::new(move |y: &[f64; 4]| y[3] - v_sec, Direction::Rising);
     ev.prime(&s);
     let (mut lo, mut hi) = (s.y()[3], s.y()[3]);
