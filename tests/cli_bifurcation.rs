@@ -122,6 +122,17 @@ fn both_legs_are_written_and_a_killed_run_resumes_to_the_same_file() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(fs::read(out.join("bifurcation.jsonl")).unwrap(), full);
 
+    // --draw-only redraws from the file, also from part of it, computing nothing.
+    fs::write(out.join("bifurcation.jsonl"), format!("{}\n", lines[0])).unwrap();
+    fs::remove_file(out.join("bifurcation.png")).unwrap();
+    let mut draw = args(&out);
+    draw.push("--draw-only".into());
+    let o = peel(&draw.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("1 of 6 points"), "{}", stderr(&o));
+    assert!(out.join("bifurcation.png").is_file());
+    assert_eq!(records(&out).len(), 1, "nothing computed");
+
     // Another line in the same directory is refused; --force-new moves it aside.
     let mut other = args(&out);
     other[2] = "2e-2".into();

@@ -70,6 +70,10 @@ pub struct BifurcationArgs {
     /// Move a directory holding another line aside (to DIR.old-N) and start afresh.
     #[arg(long)]
     pub force_new: bool,
+    /// Draw the figure from the points already in DIR (a run stopped part-way included);
+    /// compute nothing.
+    #[arg(long)]
+    pub draw_only: bool,
     /// Plain log lines instead of the progress bar.
     #[arg(short, long)]
     pub quiet: bool,

@@ -14,6 +14,9 @@ use crate::report::usage;
 
 pub fn bifurcation(a: BifurcationArgs) -> Result<ExitCode> {
     let def = a.definition()?;
+    if a.draw_only {
+        return draw_only(&a, &def);
+    }
     let n = def.steps * if def.both_ways { 2 } else { 1 };
     let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
         let pb = ProgressBar::new(n as u64);
@@ -65,6 +68,30 @@ pub fn bifurcation(a: BifurcationArgs) -> Result<ExitCode> {
         } else {
             String::new()
         }
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The figure of the points in `a.out`, which must hold this line.
+fn draw_only(a: &BifurcationArgs, def: &bifurcation::BifurcationDef) -> Result<ExitCode> {
+    let file = a.out.join(bifurcation::DEFINITION_FILE);
+    let text =
+        std::fs::read_to_string(&file).map_err(|e| usage(format!("{}: {e}", file.display())))?;
+    let held: bifurcation::BifurcationDef =
+        serde_json::from_str(&text).map_err(|e| usage(format!("{}: {e}", file.display())))?;
+    if &held != def {
+        return Err(usage(format!(
+            "{} holds another line than these flags give",
+            a.out.display()
+        )));
+    }
+    let points = bifurcation::read_points(&a.out.join(BIFURCATION_FILE))?;
+    let files = peel_figures::bifurcation_figure(def, &points).save(&a.out, "bifurcation")?;
+    eprintln!(
+        "peel bifurcation: {} of {} points drawn to {}",
+        points.len(),
+        def.steps * if def.both_ways { 2 } else { 1 },
+        files.svg.display()
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -444,6 +444,31 @@ impl State {
     }
 }
 
+/// The sweep's own pool of `threads` workers (big stacks for deep classifier frames).
+fn worker_pool(threads: usize) -> Result<rayon::ThreadPool, SweepError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("peel-sweep-{i}"))
+        .stack_size(16 << 20)
+        .build()
+        .map_err(|e| SweepError::ThreadPool {
+            threads,
+            message: e.to_string(),
+        })
+}
+
+/// Records the interruption (once) and stops the worker.
+fn interrupted(shared: &Mutex<State>, path: &Path) -> Result<(), ()> {
+    let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
+    let (done, total) = (g.results.len(), g.total);
+    g.error.get_or_insert(SweepError::Interrupted {
+        path: path.to_path_buf(),
+        done,
+        total,
+    });
+    Err(())
+}
+
 /// Classifies `pending` on a dedicated pool of `threads`, appending each result to the
 /// points file as it comes; returns every result (the resumed ones included) and the
 /// number of threads used.
@@ -460,29 +485,14 @@ where
     F: Fn(&Params) -> PointResult + Sync,
     P: Fn(&Progress<'_>) + Sync,
 {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .thread_name(|i| format!("peel-sweep-{i}"))
-        .stack_size(16 << 20)
-        .build()
-        .map_err(|e| SweepError::ThreadPool {
-            threads,
-            message: e.to_string(),
-        })?;
+    let pool = worker_pool(threads)?;
     let path = state.appender.path().to_path_buf();
     let shared = Mutex::new(state);
     // A failure stops the run; the error itself is kept in the state.
     let _ = pool.install(|| {
         pending.iter().par_bridge().try_for_each(|&p| {
             if cancel.load(Ordering::Relaxed) {
-                let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
-                let (done, total) = (g.results.len(), g.total);
-                g.error.get_or_insert(SweepError::Interrupted {
-                    path: path.clone(),
-                    done,
-                    total,
-                });
-                return Err(());
+                return interrupted(&shared, &path);
             }
             let r = run_point(p, settings, classify_fn);
             let line = store::record_line(&r, &path);
@@ -513,29 +523,14 @@ where
     F: Fn(&Params) -> PointResult + Sync,
     P: Fn(&Progress<'_>) + Sync,
 {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .thread_name(|i| format!("peel-sweep-{i}"))
-        .stack_size(16 << 20)
-        .build()
-        .map_err(|e| SweepError::ThreadPool {
-            threads,
-            message: e.to_string(),
-        })?;
+    let pool = worker_pool(threads)?;
     let path = state.appender.path().to_path_buf();
     let shared = Mutex::new(state);
     let settings = &job.def.classifier;
     let _ = pool.install(|| {
         lines.par_iter().try_for_each(|line| {
             if job.cancel.load(Ordering::Relaxed) {
-                let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
-                let (done, total) = (g.results.len(), g.total);
-                g.error.get_or_insert(SweepError::Interrupted {
-                    path: path.clone(),
-                    done,
-                    total,
-                });
-                return Err(());
+                return interrupted(&shared, &path);
             }
             let seeded = |p: &Params, s: &ClassifierSettings, seed: Option<[f64; 4]>| {
                 let start = Instant::now();
