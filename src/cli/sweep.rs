@@ -99,6 +99,10 @@ pub struct DiagramArgs {
     /// colour) rather than dots.
     #[arg(long)]
     pub paper_symbols: bool,
+    /// Also write summary.json and points.parquet from points.jsonl, as a finished run
+    /// does: for a run stopped part-way, whose summary then counts the points it holds.
+    #[arg(long)]
+    pub summary: bool,
 }
 
 /// `--view`.

@@ -460,6 +460,16 @@ pub fn diagram(a: DiagramArgs) -> Result<ExitCode> {
         sf.as_ref().map(|s| s.fingerprint.as_str()).unwrap_or(""),
         &points,
     );
+    if a.summary {
+        store::write_summary(&dir, &summary).map_err(sweep_err)?;
+        peel_sweep::parquet::write_parquet(&dir, &points).map_err(sweep_err)?;
+        eprintln!(
+            "peel diagram: wrote {} and {} ({} points)",
+            dir.join("summary.json").display(),
+            dir.join("points.parquet").display(),
+            points.len()
+        );
+    }
     eprintln!(
         "peel diagram: {} points in {} panels ({} view); wrote {}, {} and {}",
         files.points,
