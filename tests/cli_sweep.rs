@@ -315,6 +315,8 @@ fn classify_json_has_the_points_jsonl_keys() {
         "liouville_mismatch",
         "flow_tangent_defect",
         "measured_rtol",
+        "attractors",
+        "final_state",
         "evidence",
         "stats",
         "wall_s",
