@@ -149,7 +149,7 @@ fn fresh_run_writes_everything() {
     assert_eq!(s["points"], 27);
     assert_eq!(
         s["counts"].as_object().unwrap().len(),
-        8,
+        Class::ALL.len(),
         "every class, zeros included"
     );
     assert_eq!(s["per_velocity"].as_array().unwrap().len(), 3);
