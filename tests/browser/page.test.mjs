@@ -25,7 +25,7 @@ mkdirSync(out, { recursive: true });
 const LABELS = {
   fixed_point: "fixed point", periodic: "periodic", long_periodic: "long periodic",
   quasi_periodic: "quasi-periodic", marginally_chaotic: "marginally chaotic",
-  chaotic: "chaotic", undecided: "undecided", failed: "failed",
+  chaotic: "chaotic", undecided: "undecided", failed: "failed", multistable: "multistable",
 };
 
 async function open(dir) {
@@ -67,6 +67,7 @@ function sample(points) {
 }
 
 function expectedLines(p) {
+  assert.ok(LABELS[p.class], `a label for class ${p.class}`);
   const lines = [LABELS[p.class], `I = ${p.inertia} kg m², m = ${p.mass} kg, V = ${p.velocity} m/s`];
   if (p.exponents.length) {
     lines.push("exponents (1/s): " + p.exponents.map((x, j) =>
@@ -74,6 +75,14 @@ function expectedLines(p) {
   }
   if (typeof p.period === "number") lines.push(`period: ${p.period} s`);
   if (typeof p.t_transient === "number") lines.push(`transient: ${p.t_transient} s`);
+  // A multistable point names each coexisting attractor, its class and the starts that found it.
+  if (p.class === "multistable") {
+    assert.ok(p.attractors.length >= 2, "a multistable point has two attractors or more");
+    p.attractors.forEach((a, j) => {
+      lines.push(`attractor ${j + 1}: ${LABELS[a.class]}`);
+      lines.push(`(from ${a.starts.join(", ")})`);
+    });
+  }
   return lines;
 }
 
