@@ -21,9 +21,9 @@ mod model;
 
 use cpu_time::ProcessTime;
 use model::Tape;
-use peel_lyapunov::{initial_tangents, spectrum, Settings};
+use peel_lyapunov::{initial_tangents, spectrum, Settings, ZeroMode};
 use peel_model::{Params, Problem, TapeModel};
-use peel_solver::{Config, Rodas};
+use peel_solver::{Config, Method, Rodas};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::time::Instant;
@@ -83,6 +83,16 @@ const TRANSIENT_RTOL: f64 = 1e-8;
 
 fn peel_config(rtol: f64) -> Config {
     Config::default().with_rtol(rtol).with_atol(rtol * 1e-2)
+}
+
+/// peel's method for a `peel…` tool name: `peel` is the default (Rodas4), `peel-rodas5p`
+/// Rodas5P; `None` for the other tools.
+fn peel_method(tool: &str) -> Option<Method> {
+    match tool {
+        "peel" => Some(Method::Rodas4),
+        "peel-rodas5p" => Some(Method::Rodas5p),
+        _ => None,
+    }
 }
 
 fn init(out: &str) {
@@ -211,10 +221,11 @@ fn run(init: &Init, tool: &str, name: &str, rtol: f64, span: f64) -> serde_json:
     let t1 = p.t0 + span;
     let atol = rtol * 1e-2;
     let ((y, work), wall, cpu) = match tool {
-        "peel" => {
+        "peel" | "peel-rodas5p" => {
             let model = p.peel_model();
+            let cfg = peel_config(rtol).with_method(peel_method(tool).unwrap());
             timed(|| {
-                let mut s = Rodas::new(&model, peel_config(rtol), p.t0, p.y0).unwrap();
+                let mut s = Rodas::new(&model, cfg.clone(), p.t0, p.y0).unwrap();
                 let y = s.integrate_to(t1).unwrap();
                 let st = s.stats();
                 (
@@ -247,12 +258,17 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
     let p = point(init, "chaotic");
     let (rtol, atol, ttol) = (1e-8, 1e-10, 1e-6);
     let (res, wall, cpu) = match tool {
-        "peel" => {
+        "peel" | "peel-rodas5p" => {
             let model = p.peel_model();
+            let method = peel_method(tool).unwrap();
             timed(|| {
-                let cfg = peel_config(rtol).with_tangent_tol(ttol, ttol);
+                let cfg = peel_config(rtol)
+                    .with_tangent_tol(ttol, ttol)
+                    .with_method(method);
+                // One tangent column, as the peers integrate: λ1 measured, not the exact zero.
                 let settings = Settings {
                     k: 1,
+                    zero: ZeroMode::Measured,
                     transient: 0.0,
                     tangent_transient: tt,
                     t_measure: tm,
@@ -278,7 +294,11 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
             })
         }
     };
-    let tau_used = if tool == "peel" { 0.0 } else { tau };
+    let tau_used = if peel_method(tool).is_some() {
+        0.0
+    } else {
+        tau
+    };
     json!({"tool": tool, "point": p.name, "rtol": rtol, "atol": atol, "tangent_tol": ttol,
         "tangent_transient": tt, "t_measure": tm, "tau": tau_used, "n_blocks": n_blocks,
         "wall": wall, "cpu": cpu, "lambda1": res.lambda, "stderr": res.stderr,

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::SolverError;
+use crate::{Method, SolverError};
 
 /// A tolerance: one value for every component, or one per component.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -74,6 +74,10 @@ impl Controller {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
+    /// The Rosenbrock method (Rodas4 unless set; left out of the serialised form when it is
+    /// the default, so settings written before the choice existed read and hash the same).
+    #[serde(skip_serializing_if = "Method::is_default")]
+    pub method: Method,
     pub rtol: Tol,
     pub atol: Tol,
     /// Relative tolerance on the tangent columns (integrated with the state when tangents are
@@ -117,6 +121,7 @@ pub struct Config {
 impl Default for Config {
     fn default() -> Self {
         Config {
+            method: Method::Rodas4,
             rtol: Tol::Scalar(1e-8),
             atol: Tol::Scalar(1e-10),
             tangent_rtol: 1e-6,
@@ -137,6 +142,10 @@ impl Default for Config {
 }
 
 impl Config {
+    pub fn with_method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
     pub fn with_rtol(mut self, rtol: f64) -> Self {
         self.rtol = Tol::Scalar(rtol);
         self

@@ -1,12 +1,14 @@
 //! # peel-solver: an adaptive L-stable Rosenbrock integrator for small stiff systems
 //!
 //! Integrates autonomous problems `M y' = f(y)` (constant mass matrix `M`, possibly singular:
-//! index-1 DAEs) with **Rodas4** (Hairer & Wanner, *Solving ODEs II*, Sect. VI.4): six stages,
-//! order 4, L-stable and stiffly accurate, an embedded order-3 error estimate, and an order-3
-//! dense output. Each step solves six linear systems with one LU of
+//! index-1 DAEs) with **Rodas4** (Hairer & Wanner, *Solving ODEs II*, Sect. VI.4; the
+//! default): six stages, order 4, L-stable and stiffly accurate, an embedded order-3 error
+//! estimate, and an order-3 dense output; or with **Rodas5P** (Steinebach, BIT 2023;
+//! [`Config::method`]): eight stages, order 5, an embedded order-4 estimate, an order-4 dense
+//! output. Each step solves one linear system per stage with one LU of
 //!
 //! ```text
-//! W = M/(hγ) − J(y0),   γ = 1/4,
+//! W = M/(hγ) − J(y0),   γ = 1/4 (Rodas4), 0.2119… (Rodas5P),
 //! ```
 //!
 //! so it needs the exact Jacobian but no Newton iteration.
@@ -33,7 +35,8 @@
 //! - [`Rodas`]: the integrator: [`Rodas::step`], [`Rodas::integrate_to`],
 //!   [`Rodas::dense_output`], [`Rodas::set_tangents`]; [`Stats`] counts the work. Its code is
 //!   in `solver/` (the step loop, one attempt, the step-size controller, the tangents, the
-//!   dense output), the method's coefficients and their order conditions in `rodas.rs`.
+//!   dense output), the methods' coefficients ([`Method`]: Rodas4, Rodas5P) and their order
+//!   conditions in `tableau/`.
 //! - [`events`]: zero crossings of a function of the state, located on the dense output.
 //! - [`problems`]: the standard test problems shared by tests and benches.
 //! - [`SolverError`]: why an integration stopped.
@@ -45,12 +48,13 @@ pub mod growth;
 pub mod linalg;
 mod problem;
 pub mod problems;
-mod rodas;
 mod solver;
 mod stats;
+mod tableau;
 
 pub use config::{Config, Controller, Tol};
 pub use error::SolverError;
 pub use problem::{JacobianDerivative, OutOfDomain, Problem};
 pub use solver::{Rodas, StepOutcome};
 pub use stats::Stats;
+pub use tableau::Method;

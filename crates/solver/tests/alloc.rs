@@ -8,7 +8,7 @@
 
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Config, Problem, Rodas, StepOutcome};
+use peel_solver::{Config, Method, Problem, Rodas, StepOutcome};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 use std::alloc::System;
 use std::hint::black_box;
@@ -30,8 +30,11 @@ fn start(model: &TapeModel) -> [f64; 4] {
     y
 }
 
-fn config() -> Config {
-    Config::default().with_rtol(1e-8).with_atol(1e-10)
+fn config(method: Method) -> Config {
+    Config::default()
+        .with_method(method)
+        .with_rtol(1e-8)
+        .with_atol(1e-10)
 }
 
 /// Runs `STEPS` steps of `s` (plus `each` after every one) with the counters read right around
@@ -68,6 +71,13 @@ fn assert_steps_allocate_nothing<P: Problem<4>>(
 
 #[test]
 fn steps_do_not_allocate() {
+    for method in Method::ALL {
+        steps_do_not_allocate_with(method);
+    }
+}
+
+fn steps_do_not_allocate_with(method: Method) {
+    let config = || config(method);
     for (i, m, v) in [(1e-2, 0.1, 1.0), (1e-3, 1e-4, 1.0)] {
         let p = model(i, m, v);
         let y0 = start(&p);
@@ -76,7 +86,11 @@ fn steps_do_not_allocate() {
         let mut s = Rodas::new(&p, config(), 0.0, y0).unwrap();
         s.integrate_to(1.0).unwrap();
         s.set_stop_time(1e9).unwrap();
-        assert_steps_allocate_nothing(&format!("state only at ({i}, {m}, {v})"), &mut s, |_| {});
+        assert_steps_allocate_nothing(
+            &format!("{method:?}, state only at ({i}, {m}, {v})"),
+            &mut s,
+            |_| {},
+        );
 
         // Four tangent columns, tangent error control on (the default) and off. Attaching the
         // tangents allocates (one Box); only the steps after it are counted.
@@ -90,7 +104,9 @@ fn steps_do_not_allocate() {
             }
             s.set_tangents(&id).unwrap();
             s.set_stop_time(1e9).unwrap();
-            let what = format!("k = 4 tangents (control {tangent_control}) at ({i}, {m}, {v})");
+            let what = format!(
+                "{method:?}, k = 4 tangents (control {tangent_control}) at ({i}, {m}, {v})"
+            );
             assert_steps_allocate_nothing(&what, &mut s, |s| {
                 black_box(s.tangents());
             });
@@ -105,7 +121,7 @@ fn steps_do_not_allocate() {
         ev.prime(&s);
         let mut crossings = 0u32;
         let mut last_t = f64::NEG_INFINITY;
-        let what = format!("event detector at ({i}, {m}, {v})");
+        let what = format!("{method:?}, event detector at ({i}, {m}, {v})");
         assert_steps_allocate_nothing(&what, &mut s, |s| {
             if let Some(c) = ev.check(s) {
                 crossings += 1;

@@ -1,8 +1,9 @@
-//! One attempt at a step of size `h`: the six stages, the solution and the error estimate.
+//! One attempt at a step of size `h`: the stages, the solution and the error estimate, for the
+//! configured method (generic over it, so its coefficients are constants in the loops).
 
 use super::Rodas;
 use crate::linalg::add_mass_times;
-use crate::rodas::{ALPHA, B, C, GAMMA, S};
+use crate::tableau::{Method, Rodas4, Rodas5p, Scheme};
 use crate::Problem;
 
 /// How an attempt ended.
@@ -22,22 +23,30 @@ pub(super) enum Attempt<const N: usize> {
 impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
     /// One attempt with step `h` from the current state. Fills `self.k` (and tangent stages).
     pub(super) fn attempt(&mut self, h: f64) -> Attempt<N> {
-        if !self.factor_iteration_matrix(h) {
+        match self.cfg.method {
+            Method::Rodas4 => self.attempt_with::<Rodas4>(h),
+            Method::Rodas5p => self.attempt_with::<Rodas5p>(h),
+        }
+    }
+
+    fn attempt_with<M: Scheme>(&mut self, h: f64) -> Attempt<N> {
+        if !self.factor_iteration_matrix(h, M::TAB.gamma) {
             return Attempt::Singular;
         }
         let inv_h = 1.0 / h;
-        for i in 0..S {
-            let Some(x) = self.state_stage(i, inv_h) else {
+        for i in 0..M::TAB.stages {
+            let Some(x) = self.state_stage::<M>(i, inv_h) else {
                 return Attempt::Domain;
             };
-            if self.tangent_stage(i, &x, inv_h).is_err() {
+            if self.tangent_stage::<M>(i, &x, inv_h).is_err() {
                 return Attempt::Domain;
             }
         }
         let mut y1 = self.y;
-        for j in 0..S {
+        for j in 0..M::TAB.stages {
+            let b = M::TAB.b[j];
             for n in 0..N {
-                y1[n] += B[j] * self.k[j][n];
+                y1[n] += b * self.k[j][n];
             }
         }
         // f(y1): needed as the next step's first stage, and it tells whether y1 is in the domain.
@@ -46,10 +55,10 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         if self.problem.rhs_inplace(&y1, &mut f1).is_err() {
             return Attempt::Domain;
         }
-        let mut err = self.state_error(&y1);
+        let mut err = self.state_error(&y1, M::TAB.stages);
         if self.cfg.tangent_error_control {
             if let Some(tan) = self.tan.as_deref() {
-                err = err.max(tan.error(&self.cfg));
+                err = err.max(tan.error::<M>(&self.cfg));
             }
         }
         if !err.is_finite() {
@@ -59,8 +68,8 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
     }
 
     /// LU of `W = M/(hγ) − J`; `false` if singular.
-    fn factor_iteration_matrix(&mut self, h: f64) -> bool {
-        let inv_hg = 1.0 / (h * GAMMA);
+    fn factor_iteration_matrix(&mut self, h: f64, gamma: f64) -> bool {
+        let inv_hg = 1.0 / (h * gamma);
         let mut w = [[0.0; N]; N];
         for i in 0..N {
             for j in 0..N {
@@ -77,10 +86,10 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
 
     /// Stage `i`: `W k_i = f(X_i) + (1/h) M Σ_j c_ij k_j` at `X_i = y0 + Σ_j a_ij k_j`. Returns
     /// the stage point, or `None` if `f` has no value there.
-    fn state_stage(&mut self, i: usize, inv_h: f64) -> Option<[f64; N]> {
+    fn state_stage<M: Scheme>(&mut self, i: usize, inv_h: f64) -> Option<[f64; N]> {
         let mut x = self.y;
         for j in 0..i {
-            let a = ALPHA[i][j];
+            let a = M::TAB.alpha[i][j];
             if a != 0.0 {
                 for n in 0..N {
                     x[n] += a * self.k[j][n];
@@ -96,7 +105,7 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         }
         let mut ck = [0.0; N];
         for j in 0..i {
-            let c = C[i][j] * inv_h;
+            let c = M::TAB.c[i][j] * inv_h;
             for n in 0..N {
                 ck[n] += c * self.k[j][n];
             }
@@ -109,9 +118,10 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         Some(x)
     }
 
-    /// Hairer's scaled RMS norm of the embedded error estimate `k_6` of the state.
-    fn state_error(&self, y1: &[f64; N]) -> f64 {
-        let e = &self.k[S - 1];
+    /// Hairer's scaled RMS norm of the embedded error estimate `k_s` (the last stage's
+    /// increment) of the state.
+    fn state_error(&self, y1: &[f64; N], stages: usize) -> f64 {
+        let e = &self.k[stages - 1];
         let mut s = 0.0;
         for n in 0..N {
             let sc = self.atol[n] + self.rtol[n] * self.y[n].abs().max(y1[n].abs());

@@ -2,7 +2,6 @@
 //! controller or PI, [`Controller`]), and the cut after a rejected one.
 
 use super::Rodas;
-use crate::rodas::ORDER;
 use crate::{Controller, OutOfDomain, Problem, SolverError};
 
 impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
@@ -50,7 +49,7 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         let h1 = if d1.max(d2) <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / d1.max(d2)).powf(1.0 / (ORDER as f64 + 1.0))
+            (0.01 / d1.max(d2)).powf(1.0 / (self.cfg.method.order() as f64 + 1.0))
         };
         Ok((100.0 * h0).min(h1).min(self.cfg.h_max))
     }
@@ -65,10 +64,15 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         self.h = if last { h_new.max(self.h) } else { h_new };
     }
 
+    /// `1/q` for the method's error estimate `O(h^q)`: the exponent of every proposal.
+    fn inv_err_exponent(&self) -> f64 {
+        1.0 / self.cfg.method.tableau().err_exponent as f64
+    }
+
     /// `h_new / h` after an attempt rejected with error `err > 1` (a quarter if not finite).
     pub(super) fn shrink_after_error(&self, err: f64) -> f64 {
         if err.is_finite() {
-            (self.cfg.safety * err.powf(-1.0 / ORDER as f64)).clamp(self.cfg.fac_min, 1.0)
+            (self.cfg.safety * err.powf(-self.inv_err_exponent())).clamp(self.cfg.fac_min, 1.0)
         } else {
             0.25
         }
@@ -88,12 +92,13 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
                 // rodas.f: the standard proposal, and after the first accepted step the
                 // predictive one of Gustafsson (Hairer & Wanner II, Sect. IV.8), whichever is
                 // smaller; err_{n-1} is floored at 1e-2 as there.
+                let q = self.inv_err_exponent();
                 let err_c = err.max(1e-10);
-                let standard = c.safety * err_c.powf(-0.25);
+                let standard = c.safety * err_c.powf(-q);
                 let f = match self.h_prev_acc {
                     Some(h_acc) => {
                         let gus =
-                            c.safety * (h / h_acc) * (self.err_prev / (err_c * err_c)).powf(0.25);
+                            c.safety * (h / h_acc) * (self.err_prev / (err_c * err_c)).powf(q);
                         standard.min(gus.clamp(c.fac_min, c.fac_max))
                     }
                     None => standard,

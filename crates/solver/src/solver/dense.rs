@@ -1,12 +1,14 @@
-//! The continuous solution inside the last accepted step (Rodas4's order-3 dense output).
+//! The continuous solution inside the last accepted step (the method's dense output: order 3
+//! for Rodas4, 4 for Rodas5P).
 
 use super::Rodas;
-use crate::rodas::H;
 use crate::Problem;
 
 impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
-    /// The continuous solution at `t` in the last accepted step `[t_prev, t]` (order 3,
-    /// Hairer & Wanner II Sect. VI.4). Outside it the polynomial extrapolates.
+    /// The continuous solution at `t` in the last accepted step `[t_prev, t]`,
+    /// `(1−θ) y0 + θ (y1 + (1−θ)(d1 + θ (d2 + θ d3)))` (Hairer & Wanner II Sect. VI.4 for
+    /// Rodas4, whose `d3` is zero; Steinebach 2023 for Rodas5P). Outside it the polynomial
+    /// extrapolates.
     #[inline]
     pub fn dense_output(&self, t: f64) -> [f64; N] {
         let mut out = [0.0; N];
@@ -24,21 +26,22 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         let th = (t - self.t_prev) / h;
         let th1 = 1.0 - th;
         for i in 0..N {
-            out[i] = th1 * self.y_prev[i] + th * (self.y[i] + th1 * (self.d1[i] + th * self.d2[i]));
+            let d = self.d[0][i] + th * (self.d[1][i] + th * self.d[2][i]);
+            out[i] = th1 * self.y_prev[i] + th * (self.y[i] + th1 * d);
         }
     }
 
-    /// `d1 = Σ h2j k_j`, `d2 = Σ h3j k_j` from the stages of the step being accepted.
+    /// `d_r = Σ_j h_rj k_j` from the stages of the step being accepted.
     pub(super) fn store_dense_coefficients(&mut self) {
-        for i in 0..N {
-            let mut a = 0.0;
-            let mut b = 0.0;
-            for j in 0..5 {
-                a += H[0][j] * self.k[j][i];
-                b += H[1][j] * self.k[j][i];
+        let tab = self.cfg.method.tableau();
+        for (d, h) in self.d.iter_mut().zip(&tab.dense) {
+            for i in 0..N {
+                let mut s = 0.0;
+                for j in 0..tab.stages {
+                    s += h[j] * self.k[j][i];
+                }
+                d[i] = s;
             }
-            self.d1[i] = a;
-            self.d2[i] = b;
         }
     }
 }

@@ -14,12 +14,13 @@ mod tangents;
 mod tests;
 
 use crate::linalg::Lu;
-use crate::rodas::S;
+use crate::tableau::SMAX;
 use crate::{Config, OutOfDomain, Problem, SolverError, Stats};
 pub use step::StepOutcome;
 use tangents::Tangents;
 
-/// Rodas4 applied to `M y' = f(y)`, optionally with `k` tangent columns.
+/// A Rodas method ([`crate::Method`], Rodas4 by default) applied to `M y' = f(y)`, optionally
+/// with `k` tangent columns.
 ///
 /// Everything lives in fixed-size arrays inside the struct: a step allocates nothing.
 pub struct Rodas<'a, P: Problem<N>, const N: usize> {
@@ -46,10 +47,10 @@ pub struct Rodas<'a, P: Problem<N>, const N: usize> {
     // Dense output of the last accepted step.
     t_prev: f64,
     y_prev: [f64; N],
-    d1: [f64; N],
-    d2: [f64; N],
+    /// `d1, d2, d3` of the dense output.
+    d: [[f64; N]; 3],
     // Workspace.
-    k: [[f64; N]; S],
+    k: [[f64; N]; SMAX],
     lu: Lu<N>,
     tan: Option<Box<Tangents<P, N>>>,
 }
@@ -102,9 +103,8 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
             },
             t_prev: t0,
             y_prev: y0,
-            d1: [0.0; N],
-            d2: [0.0; N],
-            k: [[0.0; N]; S],
+            d: [[0.0; N]; 3],
+            k: [[0.0; N]; SMAX],
             lu: Lu::zeroed(),
             tan: None,
             cfg,

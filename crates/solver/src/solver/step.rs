@@ -3,6 +3,7 @@
 use super::attempt::Attempt;
 use super::Rodas;
 use crate::growth::{growth_bound, max_real_part};
+use crate::tableau::{Method, Rodas4, Rodas5p};
 use crate::{Problem, SolverError};
 
 /// What a call to [`Rodas::step`] did.
@@ -141,7 +142,10 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
             _ => self.t + h,
         };
         if let Some(tan) = self.tan.as_deref_mut() {
-            tan.advance();
+            match self.cfg.method {
+                Method::Rodas4 => tan.advance::<Rodas4>(),
+                Method::Rodas5p => tan.advance::<Rodas5p>(),
+            }
         }
         self.jac_current = false;
     }

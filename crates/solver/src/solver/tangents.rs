@@ -4,7 +4,7 @@
 
 use super::Rodas;
 use crate::linalg::{add_mass_times, mat_vec, Lu};
-use crate::rodas::{ALPHA, B, C, S};
+use crate::tableau::{Scheme, SMAX};
 use crate::{Config, JacobianDerivative, OutOfDomain, Problem, SolverError, Stats};
 
 /// `<P as JacobianDerivative<N>>::jacobian_derivative_inplace`, kept by [`Rodas::set_tangents`]
@@ -19,7 +19,7 @@ pub(super) struct Tangents<P, const N: usize> {
     /// Columns `Y[c]`, each an `N`-vector.
     y: [[f64; N]; N],
     /// Stage increments `kY[i][c]`.
-    stages: [[[f64; N]; N]; S],
+    stages: [[[f64; N]; N]; SMAX],
     /// `G[m][c] = (∂J/∂y_m) Y[c]`: with it the coupling block of the variational Jacobian,
     /// `(∂(J Y)/∂y) kx`, costs `Σ_m kx_m G[m][c]` per stage.
     g: [[[f64; N]; N]; N],
@@ -59,7 +59,7 @@ impl<P: JacobianDerivative<N>, const N: usize> Rodas<'_, P, N> {
             derivative: <P as JacobianDerivative<N>>::jacobian_derivative_inplace,
             k: cols.len(),
             y: [[0.0; N]; N],
-            stages: [[[0.0; N]; N]; S],
+            stages: [[[0.0; N]; N]; SMAX],
             g: [[[0.0; N]; N]; N],
             dj: [[[0.0; N]; N]; N],
         });
@@ -104,7 +104,7 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
 
     /// With tangents: their stage `i`, after the state's, at the stage point `x` (the
     /// Jacobian there is `J(y0)` for the first stage, evaluated anew for the others).
-    pub(super) fn tangent_stage(
+    pub(super) fn tangent_stage<M: Scheme>(
         &mut self,
         i: usize,
         x: &[f64; N],
@@ -118,7 +118,7 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
             self.stats.n_jac += 1;
             self.problem.jacobian_inplace(x, &mut jx)?;
         }
-        tan.stage(
+        tan.stage::<M>(
             i,
             &jx,
             &self.k[i],
@@ -134,7 +134,8 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
 impl<P, const N: usize> Tangents<P, N> {
     /// Variational stage: `W kY_i = J(X_i) Ỹ_i + (1/h) M Σ c_ij kY_j + (∂(JY)/∂y) k_i`, with
     /// `Ỹ_i = Y + Σ a_ij kY_j` and the state's stage increment `kx = k_i`.
-    fn stage(
+    #[allow(clippy::too_many_arguments)]
+    fn stage<M: Scheme>(
         &mut self,
         i: usize,
         jx: &[[f64; N]; N],
@@ -148,8 +149,8 @@ impl<P, const N: usize> Tangents<P, N> {
             let mut yt = self.y[c];
             let mut ck = [0.0; N];
             for j in 0..i {
-                let a = ALPHA[i][j];
-                let cc = C[i][j] * inv_h;
+                let a = M::TAB.alpha[i][j];
+                let cc = M::TAB.c[i][j] * inv_h;
                 for n in 0..N {
                     yt[n] += a * self.stages[j][c][n];
                     ck[n] += cc * self.stages[j][c][n];
@@ -173,32 +174,32 @@ impl<P, const N: usize> Tangents<P, N> {
 
     /// Column `c`, component `n` of the new tangents: `Y + Σ b_j kY_j`.
     #[inline]
-    fn solution(&self, c: usize, n: usize) -> f64 {
+    fn solution<M: Scheme>(&self, c: usize, n: usize) -> f64 {
         let mut s = self.y[c][n];
-        for j in 0..S {
-            s += B[j] * self.stages[j][c][n];
+        for j in 0..M::TAB.stages {
+            s += M::TAB.b[j] * self.stages[j][c][n];
         }
         s
     }
 
     /// The accepted step's new columns.
-    pub(super) fn advance(&mut self) {
+    pub(super) fn advance<M: Scheme>(&mut self) {
         for c in 0..self.k {
             for n in 0..N {
-                self.y[c][n] = self.solution(c, n);
+                self.y[c][n] = self.solution::<M>(c, n);
             }
         }
     }
 
-    /// The scaled RMS norm of the tangents' error estimate `kY_6`, with the tangent tolerances.
-    pub(super) fn error(&self, cfg: &Config) -> f64 {
+    /// The scaled RMS norm of the tangents' error estimate `kY_s`, with the tangent tolerances.
+    pub(super) fn error<M: Scheme>(&self, cfg: &Config) -> f64 {
         let mut s = 0.0;
         for c in 0..self.k {
             for n in 0..N {
                 let y0 = self.y[c][n];
-                let y1 = self.solution(c, n);
+                let y1 = self.solution::<M>(c, n);
                 let sc = cfg.tangent_atol + cfg.tangent_rtol * y0.abs().max(y1.abs());
-                s += (self.stages[S - 1][c][n] / sc).powi(2);
+                s += (self.stages[M::TAB.stages - 1][c][n] / sc).powi(2);
             }
         }
         (s / (self.k * N) as f64).sqrt()

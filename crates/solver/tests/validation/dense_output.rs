@@ -2,7 +2,7 @@
 //! matrix.
 
 use peel_solver::problems::{DampedRotation, LinearDae, LinearStiff};
-use peel_solver::{Config, Problem, Rodas, StepOutcome};
+use peel_solver::{Config, Method, Problem, Rodas, StepOutcome};
 
 /// Checks the dense output of every step of an integration of `p` from `y0` to `t_end`, given
 /// the exact flow `flow(dt, y)` (the exact solution after time `dt` from `y`; the problems are
@@ -17,8 +17,10 @@ use peel_solver::{Config, Problem, Rodas, StepOutcome};
 ///   interpolation error plus this step's local error) must be within `max_local`.
 ///
 /// At the step ends the dense output must equal the step values bit for bit.
+#[allow(clippy::too_many_arguments)]
 fn check_dense_output<P: Problem<N>, const N: usize>(
     name: &str,
+    method: Method,
     p: &P,
     y0: [f64; N],
     t_end: f64,
@@ -26,7 +28,11 @@ fn check_dense_output<P: Problem<N>, const N: usize>(
     (max_excess, max_local): (f64, f64),
     flow: impl Fn(f64, &[f64; N]) -> [f64; N],
 ) {
-    let cfg = Config::default().with_rtol(rtol).with_atol(atol);
+    let name = format!("{name} ({})", method.name());
+    let cfg = Config::default()
+        .with_method(method)
+        .with_rtol(rtol)
+        .with_atol(atol);
     let mut s = Rodas::new(p, cfg, 0.0, y0).unwrap();
     s.set_stop_time(t_end).unwrap();
     let (mut worst_global, mut worst_local, mut worst_excess): (f64, f64, f64) =
@@ -74,35 +80,46 @@ fn check_dense_output<P: Problem<N>, const N: usize>(
     );
 }
 
-/// Dense output (order 3, HW II Sect. VI.4) against the closed-form solutions: the non-stiff
+/// Dense output (order 3 for Rodas4, HW II Sect. VI.4; order 4 for Rodas5P, Steinebach 2023)
+/// against the closed-form solutions, for both methods: the non-stiff
 /// rotation over `[0, 10]` and the stiff linear problem over `[0, 2]` (including the initial
 /// layer of the `-1e4` mode), at `rtol = 1e-8`, `atol = 1e-10`. Checked (see
 /// [`check_dense_output`]): at interior points the error exceeds the global error at the step
 /// ends by at most `1 × (rtol |y| + atol)` (measured 0.24 and 0.44) and lies within
-/// `10 (rtol |y| + atol)` of the exact flow from the step's start (measured 0.72 and 0.51);
-/// exact equality at step ends.
+/// `10 (rtol |y| + atol)` of the exact flow from the step's start (measured 0.72 and 0.51
+/// with Rodas4); exact equality at step ends. Rodas5P's interpolant is one order below its
+/// steps (4 against 5) and its steps are 3.6× longer here, so it may exceed the step ends by
+/// 2 (measured 1.35 on the rotation, its local error 1.80).
 #[test]
 fn dense_output_matches_exact_solutions() {
-    let rot = DampedRotation::default();
-    check_dense_output(
-        "DampedRotation",
-        &rot.problem(),
-        rot.initial(),
-        DampedRotation::T_END,
-        (1e-8, 1e-10),
-        (1.0, 10.0),
-        |t, y| rot.exact_from(t, y),
-    );
-    let lin = LinearStiff::default();
-    check_dense_output(
-        "LinearStiff",
-        &lin.problem(),
-        lin.initial(),
-        LinearStiff::T_END,
-        (1e-8, 1e-10),
-        (1.0, 10.0),
-        |t, y| lin.exact_from(t, y),
-    );
+    for method in Method::ALL {
+        let excess = match method {
+            Method::Rodas4 => 1.0,
+            Method::Rodas5p => 2.0,
+        };
+        let rot = DampedRotation::default();
+        check_dense_output(
+            "DampedRotation",
+            method,
+            &rot.problem(),
+            rot.initial(),
+            DampedRotation::T_END,
+            (1e-8, 1e-10),
+            (excess, 10.0),
+            |t, y| rot.exact_from(t, y),
+        );
+        let lin = LinearStiff::default();
+        check_dense_output(
+            "LinearStiff",
+            method,
+            &lin.problem(),
+            lin.initial(),
+            LinearStiff::T_END,
+            (1e-8, 1e-10),
+            (excess, 10.0),
+            |t, y| lin.exact_from(t, y),
+        );
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -118,15 +135,25 @@ fn dense_output_matches_exact_solutions() {
 /// linear solve; measured 2.2e-16), and the dense output (at `rtol = 1e-8`, `atol = 1e-10`)
 /// exceeds the step ends' global errors by at most `10 (rtol |y| + atol)` (measured 0.21) and
 /// stays within `10 (rtol |y| + atol)` of the exact flow from each step's start (measured 0.69).
+/// Both methods (Rodas5P is stiffly accurate too).
 #[test]
 fn linear_dae_matches_exact_solution() {
+    for method in Method::ALL {
+        linear_dae_with(method);
+    }
+}
+
+fn linear_dae_with(method: Method) {
     let case = LinearDae;
     let p = case.problem();
     let exact = case.exact(LinearDae::T_END);
     for tol in [1e-6, 1e-8, 1e-10] {
         let mut s = Rodas::new(
             &p,
-            Config::default().with_rtol(tol).with_atol(tol),
+            Config::default()
+                .with_method(method)
+                .with_rtol(tol)
+                .with_atol(tol),
             0.0,
             case.initial(),
         )
@@ -141,8 +168,9 @@ fn linear_dae_matches_exact_solution() {
         assert_eq!(s.t(), LinearDae::T_END);
         let err = (0..3).fold(0.0_f64, |m, i| m.max((y[i] - exact[i]).abs()));
         println!(
-            "LinearDae tol={tol:e}: y(20) = {y:?}, exact {exact:?}, max abs err = {err:.3e}, \
+            "LinearDae {} tol={tol:e}: y(20) = {y:?}, exact {exact:?}, max abs err = {err:.3e}, \
              worst constraint residual {worst_constraint:.1e}, {:?}",
+            method.name(),
             s.stats()
         );
         assert!(err <= 100.0 * tol, "tol {tol:e}: error {err:e}");
@@ -153,6 +181,7 @@ fn linear_dae_matches_exact_solution() {
     }
     check_dense_output(
         "LinearDae",
+        method,
         &p,
         case.initial(),
         LinearDae::T_END,

@@ -18,4 +18,5 @@ mod common;
 mod dense_output;
 mod linear;
 mod references;
+mod rodas5p;
 mod tangents;
