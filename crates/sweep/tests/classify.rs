@@ -186,3 +186,32 @@ fn papers_point_1e2_1e4_4_after_its_long_transient() {
     let second = r.exponents[1];
     assert!((second + 6.9).abs() < 0.3, "{:?}", r.exponents);
 }
+
+/// The classifier with Rodas5P (`"method": "rodas5p"`) at the paper's cycle (1e-2, 0.1, 4):
+/// the same class, the period to 1e-7 relative and the Floquet exponents to 1e-3 1/s of the
+/// Rodas4 run (measured: periods 0.03002276809 and 0.03002276806 s, exponents −1.18086278 and
+/// −165.28168 from both); the setting is recorded only when it is not the default, and an
+/// unknown method is refused.
+#[test]
+fn rodas5p_classifies_the_papers_cycle_as_rodas4_does() {
+    let r4 = run(1e-2, 0.1, 4.0);
+    let s5: ClassifierSettings = serde_json::from_str(r#"{"method": "rodas5p"}"#).unwrap();
+    let r5 = run_with(1e-2, 0.1, 4.0, &s5);
+    assert_eq!(r5.class, Class::Periodic, "{r5:?}");
+    let (t4, t5) = (r4.period.unwrap(), r5.period.unwrap());
+    assert!((t5 / t4 - 1.0).abs() < 1e-7, "periods {t4} vs {t5}");
+    for (a, b) in r4.exponents.iter().zip(&r5.exponents) {
+        assert!(
+            (a - b).abs() < 1e-3,
+            "{:?} vs {:?}",
+            r4.exponents,
+            r5.exponents
+        );
+    }
+    let recorded = serde_json::to_value(&s5).unwrap();
+    assert_eq!(recorded["method"], "rodas5p");
+    let default = serde_json::to_value(ClassifierSettings::default()).unwrap();
+    assert!(default.get("method").is_none(), "{default}");
+    let bad = serde_json::from_str::<ClassifierSettings>(r#"{"method": "rk4"}"#).unwrap_err();
+    assert!(bad.to_string().contains("rk4"), "{bad}");
+}

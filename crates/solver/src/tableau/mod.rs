@@ -107,7 +107,8 @@ impl Method {
         }
     }
 
-    pub(crate) fn is_default(&self) -> bool {
+    /// For `skip_serializing_if`: the default is left out of serialised settings.
+    pub fn is_default(&self) -> bool {
         *self == Method::default()
     }
 }

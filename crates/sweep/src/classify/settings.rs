@@ -1,6 +1,6 @@
 //! [`ClassifierSettings`]: every threshold the classifier uses, recorded with each verdict.
 
-use peel_solver::Config;
+use peel_solver::{Config, Method};
 
 use super::starts::StartKind;
 use schemars::JsonSchema;
@@ -11,6 +11,13 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ClassifierSettings {
+    /// The integrator's method, `rodas4` (the default; every committed result) or `rodas5p`
+    /// (fewer steps at tight tolerances, BENCHMARKS.md). Left out of the recorded settings
+    /// when it is the default, so sweeps written before the choice existed resume and hash
+    /// as they did.
+    #[serde(skip_serializing_if = "Method::is_default")]
+    #[schemars(schema_with = "method_schema")]
+    pub method: Method,
     /// State tolerances of the integrator.
     pub rtol: f64,
     pub atol: f64,
@@ -112,9 +119,16 @@ pub struct ClassifierSettings {
     pub wall_budget_s: f64,
 }
 
+/// `method`'s schema: the names `Method` reads (peel-solver does not derive schemas).
+fn method_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+    let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+    schemars::json_schema!({"type": "string", "enum": names, "default": Method::default().name()})
+}
+
 impl Default for ClassifierSettings {
     fn default() -> Self {
         ClassifierSettings {
+            method: Method::Rodas4,
             rtol: 1e-8,
             atol: 1e-10,
             tangent_tol: 1e-6,
@@ -166,6 +180,7 @@ impl Default for ClassifierSettings {
 impl ClassifierSettings {
     pub(crate) fn solver_config(&self) -> Config {
         Config::default()
+            .with_method(self.method)
             .with_rtol(self.rtol)
             .with_atol(self.atol)
             .with_tangent_tol(self.tangent_tol, self.tangent_tol)
