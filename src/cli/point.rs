@@ -3,7 +3,7 @@
 
 use clap::Args;
 use peel_model::{Constants, Params};
-use peel_solver::Config;
+use peel_solver::{Config, Method};
 
 use crate::report::UsageError;
 
@@ -66,6 +66,14 @@ pub struct TolArgs {
     /// Absolute tolerance of the state.
     #[arg(long, default_value_t = 1e-10)]
     pub atol: f64,
+    /// The Rosenbrock method: rodas4 (order 4, the default) or rodas5p (order 5, fewer steps
+    /// at tight tolerances).
+    #[arg(long, default_value = "rodas4", value_parser = parse_method)]
+    pub method: Method,
+}
+
+fn parse_method(s: &str) -> Result<Method, String> {
+    s.parse()
 }
 
 impl TolArgs {
@@ -73,7 +81,10 @@ impl TolArgs {
     pub fn config(&self) -> Result<Config, UsageError> {
         positive("rtol", self.rtol)?;
         non_negative("atol", self.atol)?;
-        Ok(Config::default().with_rtol(self.rtol).with_atol(self.atol))
+        Ok(Config::default()
+            .with_method(self.method)
+            .with_rtol(self.rtol)
+            .with_atol(self.atol))
     }
 }
 
