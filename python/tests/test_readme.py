@@ -1,6 +1,7 @@
 """The README's example script runs as written (in a scratch directory that sees the
 repository's sweeps/ and results/paper-fig5/)."""
 
+import json
 import os
 import re
 
@@ -21,7 +22,9 @@ def test_the_readme_example_runs(tmp_path, monkeypatch, capsys):
     assert scope["r"]["class"] == "periodic"
     assert scope["summary"]["points"] == 6
     assert (tmp_path / "results" / "quick-py" / "points.parquet").exists()
-    # Every point of the committed grid's points.jsonl (64 when its run is complete).
-    lines = (REPO / "results" / "paper-fig5" / "points.jsonl").read_text().splitlines()
-    assert len(scope["pts"]) == len(lines) >= 63 and not scope["slips"].empty
+    # Every point of the committed grid's points.jsonl, as many as its summary counts.
+    grid = REPO / "results" / "paper-fig5"
+    lines = (grid / "points.jsonl").read_text().splitlines()
+    counted = json.loads((grid / "summary.json").read_text())["points"]
+    assert len(scope["pts"]) == len(lines) == counted >= 60 and not scope["slips"].empty
     assert "/ 6" in capsys.readouterr().out

@@ -100,21 +100,25 @@ def markdown(res, groups, targets):
           "(error, time) points interpolated in log–log (marked * where the error lies outside peel's "
           "measured range and the end segment is extrapolated). `same rtol` = CPU ratio at equal rtol.")
         w("")
-        w("| tool | rtol | error | wall ms | CPU ms | steps | µs/step (CPU) | RHS evals | n | ratio CPU | ratio wall | same rtol | peel steps at this error |")
-        w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        w("| tool | rtol | error | wall ms | CPU ms | steps | µs/step (CPU) | RHS evals | n | ratio CPU | ratio wall | same rtol | peel steps at this error | ratio CPU vs Rodas5P |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows:
             if "failed" in r:
-                w(f"| {r['tool']} | {r['rtol']:g} | failed: {r['failed'][:80]} | | | | | | | | | | |")
+                w(f"| {r['tool']} | {r['rtol']:g} | failed: {r['failed'][:80]} | | | | | | | | | | | |")
                 continue
             steps = r["work"].get("steps")
             st = g(steps) if steps is not None else (f"≈{g(r['steps_est'])}†" if r.get("steps_est") else "–")
-            ratio = "" if r["tool"] == "peel" else f"{r['ratio_cpu']:.1f}{'*' if r['ratio_extrapolated'] else ''}"
-            ratio_w = "" if r["tool"] == "peel" else f"{r['ratio_wall']:.1f}"
-            same = "" if r["tool"] == "peel" else f"{r['ratio_cpu_same_rtol']:.1f}"
+            base = "ratio_cpu" not in r
+            ratio = "" if base else f"{r['ratio_cpu']:.1f}{'*' if r['ratio_extrapolated'] else ''}"
+            ratio_w = "" if base else f"{r['ratio_wall']:.1f}"
+            same = "" if base or "ratio_cpu_same_rtol" not in r else f"{r['ratio_cpu_same_rtol']:.1f}"
+            r5 = (f"{r['ratio_cpu_r5p']:.2f}{'*' if r['ratio_extrapolated_r5p'] else ''}"
+                  if "ratio_cpu_r5p" in r else "")
             us = r.get("us_per_step_cpu")
-            w(f"| {'**peel**' if r['tool'] == 'peel' else r['tool']} | {r['rtol']:g} | {g(r['err'])} | {ms(r['wall'])} "
+            name = f"**{r['tool']}**" if r["tool"].startswith("peel") else r["tool"]
+            w(f"| {name} | {r['rtol']:g} | {g(r['err'])} | {ms(r['wall'])} "
               f"| {ms(r['cpu'])} | {st} | {'–' if us is None else f'{us:.2f}'} | {g(r['work'].get('nfev'))} | {r['n']} "
-              f"| {ratio} | {ratio_w} | {same} | {'' if r['tool'] == 'peel' else g(round(r['peel_steps_at_err']))} |")
+              f"| {ratio} | {ratio_w} | {same} | {'' if base else g(round(r['peel_steps_at_err']))} | {r5} |")
         w("")
         w("† numbalsoda reports no step count; the step count is SciPy LSODA's at the same tolerance "
           "(same LSODA algorithm; compare the RHS counts).")
@@ -124,26 +128,31 @@ def markdown(res, groups, targets):
     w("Per group: the smallest CPU ratio over the group's tools and all tolerances (the peer's best case), "
       "and the median ratio. Only rows with an interpolated (not extrapolated) ratio count.")
     w("")
-    w("| point | peers | target | smallest ratio (tool, rtol) | median ratio | met? |")
-    w("|---|---|---|---|---|---|")
+    w("| point | peers | target | vs Rodas4: smallest ratio (tool, rtol) | median | met? "
+      "| vs Rodas5P: smallest ratio (tool, rtol) | median | met? |")
+    w("|---|---|---|---|---|---|---|---|---|")
     summary = []
     for name in names:
         for grp, tl in groups.items():
-            rows = [r for r in res["work_precision"] if r["point"] == name and r["tool"] in tl and "ratio_cpu" in r
-                    and not r["ratio_extrapolated"]]
-            if not rows:
-                rows = [r for r in res["work_precision"] if r["point"] == name and r["tool"] in tl and "ratio_cpu" in r]
-            if not rows:
-                w(f"| {POINT_LABEL[name]} | {grp} | ≥{targets[grp]:g}× | no data | | |")
-                continue
-            best = min(rows, key=lambda r: r["ratio_cpu"])
-            med = sorted(r["ratio_cpu"] for r in rows)[len(rows) // 2]
             tgt = targets[grp]
-            met = best["ratio_cpu"] >= tgt if tgt > 1 else best["ratio_cpu"] > 1
-            summary.append((name, grp, best["ratio_cpu"], met))
             tdesc = "ahead (>1×)" if tgt == 1 else f"≥{tgt:g}×"
-            w(f"| {POINT_LABEL[name]} | {grp} | {tdesc} | {best['ratio_cpu']:.1f}× ({best['tool']}, {best['rtol']:g}) "
-              f"| {med:.1f}× | {'yes' if met else '**no**'} |")
+            cells = []
+            for sfx in ("", "_r5p"):
+                key = "ratio_cpu" + sfx
+                rows = [r for r in res["work_precision"] if r["point"] == name and r["tool"] in tl and key in r
+                        and not r["ratio_extrapolated" + sfx]]
+                if not rows:
+                    rows = [r for r in res["work_precision"] if r["point"] == name and r["tool"] in tl and key in r]
+                if not rows:
+                    cells.append("no data | | ")
+                    continue
+                best = min(rows, key=lambda r: r[key])
+                med = sorted(r[key] for r in rows)[len(rows) // 2]
+                met = best[key] >= tgt if tgt > 1 else best[key] > 1
+                summary.append((name, grp, sfx, best[key], met))
+                cells.append(f"{best[key]:.2f}× ({best['tool']}, {best['rtol']:g}) | {med:.1f}× | "
+                             f"{'yes' if met else '**no**'}")
+            w(f"| {POINT_LABEL[name]} | {grp} | {tdesc} | {cells[0]} | {cells[1]} |")
     w("")
     w("### Where the ratios come from")
     w("")
@@ -179,33 +188,39 @@ def markdown(res, groups, targets):
       "the tools' step sequences differ, so each λ1 is a different sample of the same quantity.")
     w("")
     w("| tool | simulated s (timed) | λ1 (1/s) ± stderr | steps | wall s | CPU s | CPU ms per sim s | "
-      f"CPU s for {L['tt'] + L['tm']:g} s (est.) | ratio CPU | ratio wall | n |")
-    w("|---|---|---|---|---|---|---|---|---|---|---|")
+      f"CPU s for {L['tt'] + L['tm']:g} s (est.) | ratio CPU | ratio wall | n | ratio CPU vs Rodas5P |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in res["lyapunov"]:
         if "failed" in r:
-            w(f"| {r['tool']} | failed: {r['failed'][:80]} | | | | | | | | | |")
+            w(f"| {r['tool']} | failed: {r['failed'][:80]} | | | | | | | | | | |")
             continue
         sim = r["tangent_transient"] + r["t_measure"]
         lam = (f"{r['lambda1']:.3f} ± {r['stderr']:.3f}" if not r["short"] else f"({r['lambda1']:.2f}, short run)")
         est = " (extrap.)" if r["short"] else ""
-        w(f"| {'**peel**' if r['tool'] == 'peel' else r['tool']} | {sim:g} | {lam} | {g(r['steps'])} | "
+        name = f"**{r['tool']}**" if r["tool"].startswith("peel") else r["tool"]
+        r5 = f"{r['ratio_cpu_r5p']:.2f}" if "ratio_cpu_r5p" in r else ""
+        w(f"| {name} | {sim:g} | {lam} | {g(r['steps'])} | "
           f"{r['wall']:.2f} | {r['cpu']:.2f} | {r['cpu_per_sim_s'] * 1e3:.1f} | {r['cpu_full_est']:.1f}{est} | "
-          f"{r.get('ratio_cpu', float('nan')):.1f} | {r.get('ratio_wall', float('nan')):.1f} | {r['n']} |")
+          f"{r.get('ratio_cpu', float('nan')):.2f} | {r.get('ratio_wall', float('nan')):.2f} | {r['n']} | {r5} |")
     w("")
     w("Targets for λ1 (CPU ratio, same simulated time and settings, error bars of the same size):")
     w("")
-    w("| peers | target | best peer (ratio) | met? |")
-    w("|---|---|---|---|")
+    w("| peers | target | best peer vs Rodas4 (ratio) | met? | best peer vs Rodas5P (ratio) | met? |")
+    w("|---|---|---|---|---|---|")
     for grp, tl in groups.items():
-        rows = [r for r in res["lyapunov"] if r["tool"] in tl and "ratio_cpu" in r]
-        if not rows:
-            w(f"| {grp} | | not run | |")
-            continue
-        best = min(rows, key=lambda r: r["ratio_cpu"])
         tgt = targets[grp]
-        met = best["ratio_cpu"] >= tgt if tgt > 1 else best["ratio_cpu"] > 1
         tdesc = "ahead (>1×)" if tgt == 1 else f"≥{tgt:g}×"
-        w(f"| {grp} | {tdesc} | {best['tool']} ({best['ratio_cpu']:.1f}×) | {'yes' if met else '**no**'} |")
+        cells = []
+        for sfx in ("", "_r5p"):
+            key = "ratio_cpu" + sfx
+            rows = [r for r in res["lyapunov"] if r["tool"] in tl and key in r]
+            if not rows:
+                cells.append("not run | ")
+                continue
+            best = min(rows, key=lambda r: r[key])
+            met = best[key] >= tgt if tgt > 1 else best[key] > 1
+            cells.append(f"{best['tool']} ({best[key]:.2f}×) | {'yes' if met else '**no**'}")
+        w(f"| {grp} | {tdesc} | {cells[0]} | {cells[1]} |")
     w("")
     if "diag" in res:
         w("### Where peel's steps go (rtol 1e-8, untimed, `peel-peers diag`)")

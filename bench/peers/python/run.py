@@ -48,6 +48,10 @@ CHECK_RTOLS = [1e-10, 1e-12, 1e-8]
 CHECK_LIMIT = 1e-6
 TOLS = [float(x) for x in os.environ.get("PEERS_TOLS", "1e-4,1e-6,1e-8,1e-10").split(",")]
 PEEL_TOLS = sorted(set(TOLS) | {10.0 ** -e for e in range(4, 11)}, reverse=True)
+# peel's own rows, each measured at every rtol of PEEL_TOLS: the default method (Rodas4) and
+# Rodas5P. Every other tool's ratios are given against both.
+PEEL_TOOLS = ["peel", "peel-rodas5p"]
+BASELINES = {"peel": "", "peel-rodas5p": "_r5p"}
 RUST_PEERS = ["diffsol-bdf", "diffsol-trbdf2", "diffsol-esdirk34", "diffsol-bdf-peelrhs"]
 PY_PEERS = ["scipy-Radau-py", "scipy-BDF-py", "scipy-LSODA-py", "scipy-LSODA-numba", "numbalsoda-lsoda"]
 # A (point, tool, rtol) whose first run takes longer than this (wall s) is not repeated.
@@ -62,7 +66,7 @@ LYAP = {
     "atol": 1e-10,
     "ttol": 1e-6,
 }
-LYAP_FULL = ["peel", "diffsol-bdf", "diffsol-esdirk34", "numbalsoda-lsoda"]
+LYAP_FULL = ["peel", "peel-rodas5p", "diffsol-bdf", "diffsol-esdirk34", "numbalsoda-lsoda"]
 LYAP_SHORT = ["scipy-LSODA-py", "scipy-BDF-py"]
 
 GROUPS = {
@@ -121,7 +125,7 @@ def error(y, ref, scale):
 
 def one_run(models, point, tool, rtol, span):
     """One measurement of any tool: dict with y, wall, cpu, work."""
-    if tool == "peel" or tool.startswith("diffsol"):
+    if tool.startswith("peel") or tool.startswith("diffsol"):
         return rust("run", INIT, tool, point["name"], rtol, span)
     r = peers.run_tool(models[point["name"]], tool, point["y0"], point["t0"], point["t0"] + span, rtol, rtol * 1e-2)
     r.update({"tool": tool, "point": point["name"], "rtol": rtol, "atol": rtol * 1e-2})
@@ -146,27 +150,35 @@ def interp_loglog(xs, ys, x):
 
 
 def derive_ratios(wp):
-    """Ratios to peel at equal accuracy: peel's (error, time) and (error, steps) points, sorted by
-    error, interpolated in log-log at each peer row's error."""
+    """Ratios to each of peel's baselines at equal accuracy: the baseline's (error, time) and
+    (error, steps) points, sorted by error, interpolated in log-log at each other row's error.
+    Keys carry the baseline's suffix (BASELINES): `ratio_cpu` against Rodas4, `ratio_cpu_r5p`
+    against Rodas5P. peel-rodas5p's own rows get the ratios against Rodas4."""
     for name in sorted({r["point"] for r in wp}):
-        pe = sorted((r for r in wp if r["point"] == name and r["tool"] == "peel" and "err" in r),
-                    key=lambda r: r["err"])
-        errs = [max(r["err"], 1e-300) for r in pe]
-        for row in wp:
-            if row["point"] != name or row["tool"] == "peel" or "err" not in row:
+        for base, sfx in BASELINES.items():
+            pe = sorted((r for r in wp if r["point"] == name and r["tool"] == base and "err" in r),
+                        key=lambda r: r["err"])
+            if not pe:
                 continue
-            e = max(row["err"], 1e-300)
-            pc, ext = interp_loglog(errs, [r["cpu"] for r in pe], e)
-            pw, _ = interp_loglog(errs, [r["wall"] for r in pe], e)
-            ps, _ = interp_loglog(errs, [r["work"]["steps"] for r in pe], e)
-            row["peel_cpu_at_err"] = pc
-            row["peel_wall_at_err"] = pw
-            row["peel_steps_at_err"] = ps
-            row["ratio_cpu"] = row["cpu"] / pc
-            row["ratio_wall"] = row["wall"] / pw
-            row["ratio_extrapolated"] = ext
-            same = next(r for r in pe if r["rtol"] == row["rtol"])
-            row["ratio_cpu_same_rtol"] = row["cpu"] / same["cpu"]
+            errs = [max(r["err"], 1e-300) for r in pe]
+            for row in wp:
+                if row["point"] != name or "err" not in row or row["tool"] == base:
+                    continue
+                if sfx and row["tool"] in PEEL_TOOLS:
+                    continue
+                e = max(row["err"], 1e-300)
+                pc, ext = interp_loglog(errs, [r["cpu"] for r in pe], e)
+                pw, _ = interp_loglog(errs, [r["wall"] for r in pe], e)
+                ps, _ = interp_loglog(errs, [r["work"]["steps"] for r in pe], e)
+                row["peel_cpu_at_err" + sfx] = pc
+                row["peel_wall_at_err" + sfx] = pw
+                row["peel_steps_at_err" + sfx] = ps
+                row["ratio_cpu" + sfx] = row["cpu"] / pc
+                row["ratio_wall" + sfx] = row["wall"] / pw
+                row["ratio_extrapolated" + sfx] = ext
+                same = next((r for r in pe if r["rtol"] == row["rtol"]), None)
+                if same:
+                    row["ratio_cpu_same_rtol" + sfx] = row["cpu"] / same["cpu"]
 
 
 def report_only():
@@ -232,7 +244,7 @@ def main():
         base = one_run(models, p, "peel", CHECK_RTOL, CHECK_T[name])
         ref_check[name] = one_run(models, p, "peel", 1e-13, CHECK_T[name])
         rows = {}
-        for tool in RUST_PEERS + PY_PEERS + ["scipy-Radau-numba"]:
+        for tool in ["peel-rodas5p"] + RUST_PEERS + PY_PEERS + ["scipy-Radau-numba"]:
             # The check is about the model: a tool whose method does not reach the limit at rtol
             # 1e-10 (low order, or a step-size failure) is retried at 1e-12, then 1e-8.
             tries = []
@@ -268,7 +280,8 @@ def main():
     cases = []
     for name in points:
         for rtol in PEEL_TOLS:
-            cases.append((name, "peel", rtol))
+            for tool in PEEL_TOOLS:
+                cases.append((name, tool, rtol))
         for rtol in TOLS:
             for tool in RUST_PEERS + PY_PEERS:
                 cases.append((name, tool, rtol))
@@ -336,7 +349,7 @@ def main():
             tt = 0.0 if short else L["tt"]
             tm = L["short"] if short else L["tm"]
             try:
-                if tool == "peel" or tool.startswith("diffsol"):
+                if tool.startswith("peel") or tool.startswith("diffsol"):
                     r = rust("lyap", INIT, tool, tt, tm, L["tau"], L["blocks"])
                 else:
                     r = peers.lyap_tool(models["chaotic"], tool, p["y0"], init["w0"], p["t0"], tt, tm, L["tau"],
@@ -365,11 +378,12 @@ def main():
         row["cpu_full_est"] = row["cpu_per_sim_s"] * full
         row["wall_full_est"] = row["wall_per_sim_s"] * full
         lyap.append(row)
-    pl = next((r for r in lyap if r["tool"] == "peel" and "cpu" in r), None)
-    for row in lyap:
-        if pl and "cpu" in row:
-            row["ratio_cpu"] = row["cpu_full_est"] / pl["cpu_full_est"]
-            row["ratio_wall"] = row["wall_full_est"] / pl["wall_full_est"]
+    for base, sfx in BASELINES.items():
+        pl = next((r for r in lyap if r["tool"] == base and "cpu" in r), None)
+        for row in lyap:
+            if pl and "cpu" in row and row["tool"] != base and not (sfx and row["tool"] in PEEL_TOOLS):
+                row["ratio_cpu" + sfx] = row["cpu_full_est"] / pl["cpu_full_est"]
+                row["ratio_wall" + sfx] = row["wall_full_est"] / pl["wall_full_est"]
     res["lyapunov"] = lyap
 
     # Where peel's steps go (untimed diagnostics, rtol 1e-8).
