@@ -1,4 +1,5 @@
-//! What one Rodas4 step of the tape model costs, and what it is made of.
+//! What one Rodas4 step of the tape model costs, and what it is made of (and, in the
+//! interleaved summary, Rodas5P's step against the latency sum of its parts).
 //!
 //! `cargo bench -p peel-solver --bench step` (criterion; `-- <filter>` selects benches).
 //!

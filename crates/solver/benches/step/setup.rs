@@ -2,7 +2,7 @@
 //! sizes and matrices sampled along the measured interval.
 
 use peel_model::{Params, TapeModel};
-use peel_solver::{Config, Problem, Rodas, Stats, StepOutcome};
+use peel_solver::{Config, Method, Problem, Rodas, Stats, StepOutcome};
 use std::hint::black_box;
 
 /// `(label, I, m, V, measured interval T)`.
@@ -100,7 +100,13 @@ impl Setup {
 
     /// A solver on the attractor that can step for ever.
     pub fn continuing_solver(&self) -> Rodas<'_, TapeModel, 4> {
-        let mut s = Rodas::new(&self.model, config(), self.t0, self.y_start).unwrap();
+        self.continuing_solver_with(Method::Rodas4)
+    }
+
+    /// The same with another method.
+    pub fn continuing_solver_with(&self, method: Method) -> Rodas<'_, TapeModel, 4> {
+        let cfg = config().with_method(method);
+        let mut s = Rodas::new(&self.model, cfg, self.t0, self.y_start).unwrap();
         s.set_stop_time(1e15).unwrap();
         s
     }

@@ -6,6 +6,7 @@ use crate::lu::{faer_high_level, hand_lu, six, FaerLowLevel};
 use crate::setup::{Setup, POOL};
 use cpu_time::ThreadTime;
 use peel_solver::linalg::Lu;
+use peel_solver::Method;
 use peel_solver::{Problem, Stats};
 use std::hint::black_box;
 use std::time::Instant;
@@ -46,6 +47,8 @@ pub fn summary(su: &Setup) {
     };
     let mut s = su.continuing_solver();
     let st0 = *s.stats();
+    let mut s5 = su.continuing_solver_with(Method::Rodas5p);
+    let st5_0 = *s5.stats();
     let mut items = vec![
         Item::new("integrate interval (per call)", 1, |_| {
             black_box(su.integrate_interval());
@@ -62,11 +65,34 @@ pub fn summary(su: &Setup) {
         black_box(black_box(e).powf(-0.175) * black_box(e * 0.5).powf(0.1));
     }));
     items.extend(latency_items(su, &inp));
+    // Rodas5P's continuing step, last so that the indices above stay.
+    items.push(Item::new("step rodas5p (continuing)", 2_000, |_| {
+        black_box(s5.step().unwrap());
+    }));
     let (wall, med) = interleaved(&mut items, ROUNDS);
     let names: Vec<&str> = items.iter().map(|i| i.name).collect();
     drop(items);
     let st = *s.stats();
     report(su, &names, &wall, &med, &st0, &st);
+    rodas5p_breakdown(&med, &st5_0, s5.stats());
+}
+
+/// Rodas5P's continuing step against the latency sum of its parts: 8 rhs (7 stages and the
+/// new state's), 1 Jacobian, 1 LU, 8 solves per attempt.
+fn rodas5p_breakdown(med: &[f64], st0: &Stats, st: &Stats) {
+    let attempts = (st.n_steps - st0.n_steps) as f64 / (st.n_accepted - st0.n_accepted) as f64;
+    let m = &med[1..];
+    let (rhs_l, jac_l, sol_l) = (m[10], m[11], m[12]);
+    let fac_l = m[13] - sol_l;
+    let step = *med.last().unwrap();
+    let parts = attempts * (8.0 * rhs_l + fac_l + 8.0 * sol_l) + jac_l;
+    println!(
+        "step rodas5p (continuing) {step:.1} ns on-CPU ({attempts:.3} attempts per accepted \
+         step), {:.2}x the Rodas4 step; sum of its parts by latency (8 rhs + 1 jac + 1 LU + \
+         8 solves) {parts:.1} ns = {:.0}% of the step",
+        step / m[0],
+        100.0 * parts / step
+    );
 }
 
 /// The parts of a step on states of the trajectory, each call independent of the last.

@@ -2,6 +2,7 @@
 //! controller or PI, [`Controller`]), and the cut after a rejected one.
 
 use super::Rodas;
+use crate::tableau::{Method, Rodas4, Rodas5p, Scheme};
 use crate::{Controller, OutOfDomain, Problem, SolverError};
 
 impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
@@ -66,7 +67,10 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
 
     /// `1/q` for the method's error estimate `O(h^q)`: the exponent of every proposal.
     fn inv_err_exponent(&self) -> f64 {
-        1.0 / self.cfg.method.tableau().err_exponent as f64
+        match self.cfg.method {
+            Method::Rodas4 => const { 1.0 / Rodas4::TAB.err_exponent as f64 },
+            Method::Rodas5p => const { 1.0 / Rodas5p::TAB.err_exponent as f64 },
+        }
     }
 
     /// `h_new / h` after an attempt rejected with error `err > 1` (a quarter if not finite).

@@ -2,6 +2,7 @@
 //! for Rodas4, 4 for Rodas5P).
 
 use super::Rodas;
+use crate::tableau::Scheme;
 use crate::Problem;
 
 impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
@@ -31,16 +32,17 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         }
     }
 
-    /// `d_r = Σ_j h_rj k_j` from the stages of the step being accepted.
-    pub(super) fn store_dense_coefficients(&mut self) {
-        let tab = self.cfg.method.tableau();
-        for (d, h) in self.d.iter_mut().zip(&tab.dense) {
+    /// `d_r = Σ_j h_rj k_j` from the stages of the step being accepted (rows past
+    /// `dense_rows` stay zero).
+    pub(super) fn store_dense_coefficients<M: Scheme>(&mut self) {
+        for r in 0..M::TAB.dense_rows {
+            let h = &M::TAB.dense[r];
             for i in 0..N {
                 let mut s = 0.0;
-                for j in 0..tab.stages {
+                for j in 0..M::TAB.stages {
                     s += h[j] * self.k[j][i];
                 }
-                d[i] = s;
+                self.d[r][i] = s;
             }
         }
     }

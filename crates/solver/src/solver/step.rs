@@ -134,7 +134,10 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         self.stats.n_accepted += 1;
         self.t_prev = self.t;
         self.y_prev = self.y;
-        self.store_dense_coefficients();
+        match self.cfg.method {
+            Method::Rodas4 => self.store_dense_coefficients::<Rodas4>(),
+            Method::Rodas5p => self.store_dense_coefficients::<Rodas5p>(),
+        }
         self.y = y1;
         self.fy = f1;
         self.t = match self.stop {

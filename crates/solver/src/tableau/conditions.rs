@@ -263,6 +263,13 @@ fn dense_outputs_have_their_order_at_every_theta() {
             assert!(order_of(&d) >= p, "{m:?} at θ = {theta}: {d:?}");
         }
         assert_eq!(dense_weights(tab, 1.0), tab.b, "{m:?}");
+        assert!(
+            tab.dense[tab.dense_rows..]
+                .iter()
+                .flatten()
+                .all(|&x| x == 0.0),
+            "{m:?}"
+        );
         assert_eq!(dense_weights(tab, 0.0), [0.0; SMAX], "{m:?}");
     }
 }

@@ -42,8 +42,10 @@ pub(crate) struct Tableau {
     pub alpha: [[f64; SMAX]; SMAX],
     pub c: [[f64; SMAX]; SMAX],
     pub b: [f64; SMAX],
-    /// `h_rj`: `d_r = Σ_j h_rj k_j` of the dense output.
+    /// `h_rj`: `d_r = Σ_j h_rj k_j` of the dense output …
     pub dense: [[f64; SMAX]; 3],
+    /// … of which the first this many rows are not zero (2 for Rodas4: `d3 = 0`).
+    pub dense_rows: usize,
     /// Classical order of the solution.
     pub order: i32,
     /// The error estimate `k_s` is `O(h^q)` with this `q` (the embedded order + 1): the step

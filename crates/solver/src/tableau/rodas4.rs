@@ -100,6 +100,7 @@ pub(crate) const TABLEAU: Tableau = Tableau {
     c: pad(C),
     b: pad_row(B),
     dense: [pad_row(H[0]), pad_row(H[1]), [0.0; super::SMAX]],
+    dense_rows: 2,
     order: 4,
     err_exponent: 4,
 };

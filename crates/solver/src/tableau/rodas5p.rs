@@ -174,6 +174,7 @@ pub(crate) const TABLEAU: Tableau = Tableau {
     c: pad(C),
     b: pad_row(B),
     dense: [pad_row(H[0]), pad_row(H[1]), pad_row(H[2])],
+    dense_rows: 3,
     order: 5,
     err_exponent: 5,
 };
