@@ -74,7 +74,9 @@ GROUPS = {
     "compiled Python (numba)": ["numbalsoda-lsoda", "scipy-LSODA-numba"],
     "diffsol": ["diffsol-bdf", "diffsol-trbdf2", "diffsol-esdirk34", "diffsol-bdf-peelrhs"],
 }
-TARGETS = {"SciPy, pure-Python RHS": 50.0, "compiled Python (numba)": 5.0, "diffsol": 1.0}
+# Target CPU ratios at equal error: peel at least 50× faster than SciPy with a Python RHS, and
+# 1.5× faster than every compiled peer.
+TARGETS = {"SciPy, pure-Python RHS": 50.0, "compiled Python (numba)": 1.5, "diffsol": 1.5}
 
 
 def log(*a):
