@@ -75,6 +75,12 @@ paper-figures:
 bench-peers:
     bash bench/peers/run.sh
 
+# Steps per simulated second over m and I at V = 1 and 4, and the grid's CPU per point by m
+# (BENCHMARKS.md section 4, "How the cost grows"). About 2 minutes.
+bench-cost:
+    cargo build --profile ci
+    python3 bench/cost/scan.py target/ci/peel results/paper-fig5
+
 # For the non-periodic points of results/paper-fig5: doubling `lyap_max_s` changes no verdict
 # (an hour or more on 2 cores; prints both verdicts of each point).
 test-horizon:
