@@ -95,6 +95,11 @@ pub struct LyapunovArgs {
     /// equilibrium.
     #[arg(long)]
     pub measured_zero: bool,
+    /// With -k 4: integrate 3 tangent columns and take λ4 from Liouville's formula
+    /// (Σλ = ⟨trace J⟩); the stiff contracting direction is then not resolved, at a fraction
+    /// of the cost, and the Liouville mismatch is no longer a check.
+    #[arg(long)]
+    pub last_from_trace: bool,
     /// Relative perturbation of v at the fixed point, the initial state.
     #[arg(long, default_value_t = 0.01)]
     pub perturb: f64,
@@ -212,6 +217,7 @@ impl LyapunovArgs {
             tau: self.tau,
             n_blocks: self.blocks,
             history_dt: if history { self.history_dt } else { 0.0 },
+            last_from_trace: self.last_from_trace,
         };
         Ok(LyapunovRun {
             params,

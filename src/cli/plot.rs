@@ -259,6 +259,7 @@ impl HistoryArgs {
             tau: 0.0,
             n_blocks: self.blocks,
             history_dt: self.history_dt,
+            last_from_trace: false,
         }
     }
 

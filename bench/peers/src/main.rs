@@ -275,6 +275,7 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
                     tau: 0.0,
                     n_blocks,
                     history_dt: 0.0,
+                    last_from_trace: false,
                 };
                 let sp = spectrum(&model, &cfg, p.t0, p.y0, &settings, None).unwrap();
                 dsol::LyapOut {

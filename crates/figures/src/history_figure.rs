@@ -98,6 +98,7 @@ pub fn history_from_csv(
         flow_defect: None,
         trace_mean: f64::NAN,
         liouville_mismatch: None,
+        from_trace: None,
         t_measured: last.t,
         stats: Default::default(),
         history,

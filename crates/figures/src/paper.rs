@@ -219,6 +219,7 @@ fn fig3e(out: &Output, plan: &PaperPlan, cfg: &Config) -> Result<(), FigureError
             tau: 0.0,
             n_blocks: 20,
             history_dt,
+            last_from_trace: false,
         },
         out,
     )?;

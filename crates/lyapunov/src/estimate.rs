@@ -43,6 +43,10 @@ pub struct Spectrum {
     /// stands for and which vanishes only as `T → ∞`), is added to `Σλ`, so the check stays the
     /// exact identity `Σ log|R_jj| = ∫ trace J dt` of the computed tangent map.
     pub liouville_mismatch: Option<f64>,
+    /// Which exponent came from the trace (`Σλ = ⟨trace J⟩`) instead of a tangent column
+    /// ([`crate::Tracker::last_from_trace`]); absent when every one was measured.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub from_trace: Option<usize>,
     pub kaplan_yorke: f64,
     pub t_measured: f64,
     /// The flow-direction defect of the tangent map (with [`ZeroMode::Exact`]).

@@ -43,6 +43,13 @@ impl<const N: usize> Mark<N> {
     pub fn rate(&self, j: usize) -> f64 {
         self.log[j] / self.t
     }
+
+    /// `∫ trace J − Σ_{j<cols} log|R_jj|` since the start: the log growth of the volume left
+    /// to the directions the first `cols` columns do not carry (all but one when
+    /// `cols = N − 1`).
+    pub fn trace_rest(&self, cols: usize) -> f64 {
+        self.trace - self.log[..cols].iter().sum::<f64>()
+    }
 }
 
 /// `[f64; N]` through serde as a sequence (serde derives arrays only up to 32 and not for
@@ -108,6 +115,20 @@ pub fn exponent_stderr<const N: usize>(
 ) -> f64 {
     batch_means(marks, end, n_batches, |a, b| {
         (b.log[j] - a.log[j]) / (b.t - a.t)
+    })
+    .map_or(f64::NAN, |m| standard_error(&m))
+}
+
+/// The standard error of the exponent `(∫ trace J − Σ_{j<cols} log|R_jj|) / T` over
+/// `marks[0..=end]` with `n_batches` batches (NaN with too few blocks).
+pub fn trace_rest_stderr<const N: usize>(
+    marks: &[Mark<N>],
+    end: usize,
+    cols: usize,
+    n_batches: usize,
+) -> f64 {
+    batch_means(marks, end, n_batches, |a, b| {
+        (b.trace_rest(cols) - a.trace_rest(cols)) / (b.t - a.t)
     })
     .map_or(f64::NAN, |m| standard_error(&m))
 }

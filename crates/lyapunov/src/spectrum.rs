@@ -27,6 +27,10 @@ pub struct Settings {
     pub n_blocks: usize,
     /// Running estimates recorded every this many seconds (0: none).
     pub history_dt: f64,
+    /// With `k = N`: integrate `N − 1` columns and take the smallest exponent from the trace
+    /// of `J` ([`crate::Tracker::last_from_trace`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub last_from_trace: bool,
 }
 
 impl Default for Settings {
@@ -40,6 +44,7 @@ impl Default for Settings {
             tau: 0.0,
             n_blocks: 20,
             history_dt: 0.0,
+            last_from_trace: false,
         }
     }
 }
@@ -68,6 +73,18 @@ impl Settings {
         }
         if self.zero == ZeroMode::Exact && n < 2 {
             return bad("zero", "an exact zero needs at least 2 dimensions".into());
+        }
+        if self.last_from_trace && self.k != n {
+            return bad(
+                "last_from_trace",
+                format!("needs the whole spectrum, k = {n}, got k = {}", self.k),
+            );
+        }
+        if self.last_from_trace && self.zero == ZeroMode::Exact && n < 3 {
+            return bad(
+                "last_from_trace",
+                "with the exact zero needs at least 3 dimensions".into(),
+            );
         }
         if self.n_blocks < 2 {
             return bad("n_blocks", format!("must be >= 2, got {}", self.n_blocks));
@@ -120,6 +137,9 @@ pub fn spectrum<P: JacobianDerivative<N>, const N: usize>(
         settings.zero,
         block_len * (1.0 - 1e-9),
     )?;
+    if settings.last_from_trace {
+        tr = tr.last_from_trace()?;
+    }
     let t_meas0 = t0 + settings.transient + settings.tangent_transient;
     if settings.tangent_transient > 0.0 {
         tr.set_stop_time(t_meas0)?;
@@ -137,6 +157,9 @@ pub fn spectrum<P: JacobianDerivative<N>, const N: usize>(
 impl Settings {
     /// Tangent columns integrated for `k` exponents of an `n`-dimensional problem.
     pub fn columns(&self, n: usize) -> usize {
+        if self.last_from_trace {
+            return n - 1;
+        }
         match self.zero {
             ZeroMode::Exact => (self.k + 1).min(n),
             ZeroMode::Measured => self.k,

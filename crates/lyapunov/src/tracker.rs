@@ -5,7 +5,7 @@
 
 use crate::estimate::{derived, ordered};
 use crate::flow_defect::{norm, DefectSums};
-use crate::marks::{exponent_stderr, Mark};
+use crate::marks::{exponent_stderr, trace_rest_stderr, Mark};
 use crate::{qr, LyapunovError, Spectrum, ZeroMode};
 use peel_solver::{JacobianDerivative, Problem, Rodas, StepOutcome};
 
@@ -38,6 +38,8 @@ pub struct Tracker<'a, P: Problem<N>, const N: usize> {
     next_time_mark: f64,
     time_marks: Vec<Mark<N>>,
     closed_marks: Vec<Mark<N>>,
+    /// The smallest exponent from the trace (`cols = N − 1`): see [`Tracker::last_from_trace`].
+    trace_last: bool,
 }
 
 impl<P: Problem<N>, const N: usize> std::fmt::Debug for Tracker<'_, P, N> {
@@ -125,9 +127,33 @@ impl<'a, P: JacobianDerivative<N>, const N: usize> Tracker<'a, P, N> {
             next_time_mark: time_block,
             time_marks: vec![Mark::zero()],
             closed_marks: vec![Mark::zero()],
+            trace_last: false,
         };
         tr.check_flow(t)?;
         Ok(tr)
+    }
+}
+
+impl<P: Problem<N>, const N: usize> Tracker<'_, P, N> {
+    /// With `N − 1` columns, report the `N`-th exponent too, from Liouville's formula
+    /// `Σ_j λ_j = ⟨trace J⟩` applied to the computed tangent map:
+    /// `λ_N = (∫ trace J − Σ_{j<N−1} log|R_jj|) / T`, with its batch-means standard error.
+    /// The most contracting direction, which under tangent error control forces the steps
+    /// to resolve its decay at a stiff point, is then never integrated. The sum rule is exact
+    /// for the finite-time map, so `λ_N` is right when the columns span the leading
+    /// `N − 1`-dimensional Oseledets subspace (after the tangent transient), and it carries
+    /// the errors of all the others; it is not an independent check any more, so
+    /// [`Spectrum::liouville_mismatch`] is `None` and [`Spectrum::from_trace`] says which
+    /// exponent it is.
+    pub fn last_from_trace(mut self) -> Result<Self, LyapunovError> {
+        if self.cols + 1 != N {
+            return Err(invalid(
+                "last_from_trace",
+                format!("needs N - 1 = {} columns, got {}", N - 1, self.cols),
+            ));
+        }
+        self.trace_last = true;
+        Ok(self)
     }
 }
 
@@ -289,10 +315,14 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
     pub fn estimate_at(&self, blocks: Blocks, end: usize, n_batches: usize) -> Spectrum {
         let marks = self.marks(blocks);
         let m = marks[end];
-        let rates: Vec<(f64, f64)> = self
+        let mut rates: Vec<(f64, f64)> = self
             .measured_columns()
             .map(|j| (m.rate(j), exponent_stderr(marks, end, j, n_batches)))
             .collect();
+        if self.trace_last {
+            let e = trace_rest_stderr(marks, end, self.cols, n_batches);
+            rates.push((m.trace_rest(self.cols) / m.t, e));
+        }
         self.spectrum_of(&rates, &m)
     }
 
@@ -300,7 +330,7 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
     /// blocks completed by then.
     pub fn estimate(&self, n_batches: usize) -> Spectrum {
         let end = self.time_marks.len() - 1;
-        let rates: Vec<(f64, f64)> = self
+        let mut rates: Vec<(f64, f64)> = self
             .measured_columns()
             .map(|j| {
                 let rate = if self.total.t > 0.0 {
@@ -311,17 +341,40 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
                 (rate, exponent_stderr(&self.time_marks, end, j, n_batches))
             })
             .collect();
+        if self.trace_last {
+            let t = &self.total;
+            let rate = if t.t > 0.0 {
+                t.trace_rest(self.cols) / t.t
+            } else {
+                f64::NAN
+            };
+            let e = trace_rest_stderr(&self.time_marks, end, self.cols, n_batches);
+            rates.push((rate, e));
+        }
         self.spectrum_of(&rates, &self.total)
     }
 
     fn spectrum_of(&self, rates: &[(f64, f64)], m: &Mark<N>) -> Spectrum {
         let (exponents, stderr, zero_index) = ordered(rates, self.zero);
+        // The trace-derived rate is the last of `rates`; where it stands after ordering.
+        let from_trace = self.trace_last.then(|| {
+            let r = rates[rates.len() - 1].0;
+            exponents
+                .iter()
+                .rposition(|&x| x == r)
+                .unwrap_or(exponents.len() - 1)
+        });
         let trace_mean = if m.t > 0.0 { m.trace / m.t } else { f64::NAN };
         let flow_rate = match self.zero {
             ZeroMode::Exact if m.t > 0.0 => m.log[0] / m.t,
             _ => 0.0,
         };
-        let d = derived(&exponents, trace_mean, self.cols == N, flow_rate);
+        let d = derived(
+            &exponents,
+            trace_mean,
+            self.cols == N && !self.trace_last,
+            flow_rate,
+        );
         let flow_defect = (self.zero == ZeroMode::Exact && m.t > 0.0).then(|| {
             let mut r = self.defect.result(m.t, m.log[0]);
             r.rate = m.defect / m.t;
@@ -330,6 +383,7 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
         Spectrum {
             kaplan_yorke: d.kaplan_yorke,
             liouville_mismatch: d.liouville_mismatch,
+            from_trace,
             exponents,
             stderr,
             zero_index,
