@@ -18,10 +18,15 @@ pub fn stability(st: &Stability) -> Value {
 
 /// The spectrum's numbers and the run's wall time (s).
 pub fn lyapunov(sp: &Spectrum, wall_s: f64) -> Value {
-    json!({
+    let mut v = json!({
         "exponents": sp.exponents, "stderr": sp.stderr, "zero_index": sp.zero_index,
         "trace_mean": sp.trace_mean, "liouville_mismatch": sp.liouville_mismatch,
         "kaplan_yorke": sp.kaplan_yorke, "flow_tangent_defect": sp.flow_defect,
         "t_measured": sp.t_measured, "stats": sp.stats, "wall_s": wall_s,
-    })
+    });
+    // Only with --last-from-trace: the index of the exponent taken from the trace of J.
+    if let Some(i) = sp.from_trace {
+        v["from_trace"] = json!(i);
+    }
+    v
 }

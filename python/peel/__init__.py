@@ -51,6 +51,7 @@ def simulate(
     perturb: float = 0.01,
     rtol: float = 1e-8,
     atol: float = 1e-10,
+    method: str = "rodas4",
     stiffness: float = 1000.0,
     radius: float = 0.1,
     distance: float = 1.0,
@@ -60,11 +61,12 @@ def simulate(
 
     Returns a DataFrame with columns ``t`` (s), ``alpha``, ``omega`` (1/s), ``u`` (m),
     ``v`` (m/s) and ``F = k u`` (N); ``df.attrs`` holds ``stats`` (the solver's counters),
-    ``rows``, ``t_end`` and ``wall_s``.
+    ``rows``, ``t_end`` and ``wall_s``. ``method`` is ``"rodas4"`` or ``"rodas5p"``
+    (``--method``).
     """
     cols, info = _native.simulate(
         float(inertia), float(mass), float(velocity), float(t_end), float(dt),
-        float(transient), float(perturb), float(rtol), float(atol),
+        float(transient), float(perturb), float(rtol), float(atol), str(method),
         float(stiffness), float(radius), float(distance),
     )
     df = pd.DataFrame({name: _floats(c) for name, c in zip(TRAJECTORY_COLUMNS, cols)})
@@ -107,10 +109,12 @@ def lyapunov(
     blocks: int = 20,
     rtol: float = 1e-8,
     atol: float = 1e-10,
+    method: str = "rodas4",
     tangent_tol: float = 1e-6,
     tangent_control: bool = True,
     growth_cap: Optional[float] = 0.5,
     measured_zero: bool = False,
+    last_from_trace: bool = False,
     perturb: float = 0.01,
     history: bool = False,
     history_dt: float = 1.0,
@@ -125,14 +129,15 @@ def lyapunov(
     ``flow_tangent_defect``, ``t_measured``, ``stats``, ``wall_s``; with ``history=True``
     also ``history``, a DataFrame of the running estimates every ``history_dt`` s
     (``t, lambda1, ...``). ``growth_cap`` is the CLI's ``--growth-cap`` (None:
-    ``--no-growth-cap``)."""
+    ``--no-growth-cap``); ``last_from_trace=True`` with ``k=4`` is ``--last-from-trace``
+    (λ4 from the trace of J, ``from_trace`` its index)."""
     out: Dict[str, Any] = json.loads(
         _native.lyapunov(
             float(inertia), float(mass), float(velocity), float(t_end), float(transient),
             float(tangent_transient), int(k), float(tau), int(blocks), float(rtol),
-            float(atol), float(tangent_tol), bool(tangent_control),
+            float(atol), str(method), float(tangent_tol), bool(tangent_control),
             None if growth_cap is None else float(growth_cap), bool(measured_zero),
-            float(perturb), float(history_dt) if history else None,
+            bool(last_from_trace), float(perturb), float(history_dt) if history else None,
             float(stiffness), float(radius), float(distance),
         )
     )

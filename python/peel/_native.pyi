@@ -8,7 +8,7 @@ __version__: str
 
 def simulate(
     inertia: float, mass: float, velocity: float, t_end: float, dt: float,
-    transient: float, perturb: float, rtol: float, atol: float,
+    transient: float, perturb: float, rtol: float, atol: float, method: str,
     stiffness: float, radius: float, distance: float,
 ) -> Tuple[List[bytes], str]: ...
 def stability(
@@ -18,8 +18,8 @@ def stability(
 def lyapunov(
     inertia: float, mass: float, velocity: float, t_end: float, transient: float,
     tangent_transient: float, k: int, tau: float, blocks: int, rtol: float, atol: float,
-    tangent_tol: float, tangent_control: bool, growth_cap: Optional[float],
-    measured_zero: bool, perturb: float, history_dt: Optional[float],
+    method: str, tangent_tol: float, tangent_control: bool, growth_cap: Optional[float],
+    measured_zero: bool, last_from_trace: bool, perturb: float, history_dt: Optional[float],
     stiffness: float, radius: float, distance: float,
 ) -> str: ...
 def classify(

@@ -41,7 +41,7 @@ fn params(i: f64, m: f64, v: f64, constants: (f64, f64, f64)) -> PyResult<Params
 /// The trajectory's columns `t, alpha, omega, u, v, F` as native `f64` bytes, and the run's
 /// statistics as JSON.
 #[pyfunction]
-#[pyo3(signature = (inertia, mass, velocity, t_end, dt, transient, perturb, rtol, atol, stiffness, radius, distance))]
+#[pyo3(signature = (inertia, mass, velocity, t_end, dt, transient, perturb, rtol, atol, method, stiffness, radius, distance))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -54,6 +54,7 @@ pub fn simulate(
     perturb: f64,
     rtol: f64,
     atol: f64,
+    method: &str,
     stiffness: f64,
     radius: f64,
     distance: f64,
@@ -64,7 +65,11 @@ pub fn simulate(
         transient,
         dt,
         perturb,
-        tol: TolArgs { rtol, atol, method: Default::default() },
+        tol: TolArgs {
+            rtol,
+            atol,
+            method: method.parse().map_err(value_error)?,
+        },
         out: None,
         format: Format::Csv,
         json: false,
@@ -135,7 +140,7 @@ pub fn stability(
 
 /// `peel lyapunov --json`, with the running estimates under `history` when asked for.
 #[pyfunction]
-#[pyo3(signature = (inertia, mass, velocity, t_end, transient, tangent_transient, k, tau, blocks, rtol, atol, tangent_tol, tangent_control, growth_cap, measured_zero, perturb, history_dt, stiffness, radius, distance))]
+#[pyo3(signature = (inertia, mass, velocity, t_end, transient, tangent_transient, k, tau, blocks, rtol, atol, method, tangent_tol, tangent_control, growth_cap, measured_zero, last_from_trace, perturb, history_dt, stiffness, radius, distance))]
 #[allow(clippy::too_many_arguments)]
 pub fn lyapunov(
     py: Python<'_>,
@@ -150,10 +155,12 @@ pub fn lyapunov(
     blocks: usize,
     rtol: f64,
     atol: f64,
+    method: &str,
     tangent_tol: f64,
     tangent_control: bool,
     growth_cap: Option<f64>,
     measured_zero: bool,
+    last_from_trace: bool,
     perturb: f64,
     history_dt: Option<f64>,
     stiffness: f64,
@@ -168,13 +175,17 @@ pub fn lyapunov(
         k,
         tau,
         blocks,
-        tol: TolArgs { rtol, atol, method: Default::default() },
+        tol: TolArgs {
+            rtol,
+            atol,
+            method: method.parse().map_err(value_error)?,
+        },
         tangent_tol,
         no_tangent_control: !tangent_control,
         growth_cap: growth_cap.unwrap_or(0.5),
         no_growth_cap: growth_cap.is_none(),
         measured_zero,
-        last_from_trace: false,
+        last_from_trace,
         perturb,
         history: None,
         history_dt: history_dt.unwrap_or(0.0),

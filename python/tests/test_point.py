@@ -38,6 +38,25 @@ def test_simulate_equals_the_cli_sample_for_sample():
     assert df.attrs["rows"] == 151 and df.attrs["stats"]["n_accepted"] > 0
 
 
+def test_method_and_last_from_trace_as_the_cli():
+    # Rodas5P: the CLI's --method rodas5p sample for sample, in fewer steps than Rodas4.
+    kw = dict(t_end=2.0, dt=1e-2, rtol=1e-10, atol=1e-12)
+    r5 = peel.simulate(1e-2, 0.1, 4, method="rodas5p", **kw)
+    out = cli("simulate", "-I", "1e-2", "-m", "0.1", "-V", "4", "--t-end", "2", "--dt", "1e-2",
+              "--rtol", "1e-10", "--atol", "1e-12", "--method", "rodas5p")
+    assert out.returncode == 0, out.stderr
+    np.testing.assert_array_equal(pd.read_csv(io.StringIO(out.stdout)).to_numpy(), r5.to_numpy())
+    r4 = peel.simulate(1e-2, 0.1, 4, **kw)
+    assert r5.attrs["stats"]["n_accepted"] < r4.attrs["stats"]["n_accepted"]
+    with pytest.raises(ValueError, match="rodas5p"):
+        peel.simulate(1e-2, 0.1, 4, t_end=0.1, method="rk4")
+    # The whole spectrum from three columns and the trace: λ4 is the one from the trace.
+    sp = peel.lyapunov(1e-2, 0.1, 1, t_end=5.0, transient=5.0, tangent_transient=1.0, k=4,
+                       blocks=4, last_from_trace=True)
+    assert sp["from_trace"] == 3 and sp["liouville_mismatch"] is None
+    assert sp["exponents"].shape == (4,) and sp["exponents"][3] < -1e3
+
+
 def test_stability_has_the_cli_keys_and_the_hopf_window():
     st = peel.stability(1e-2, 0.1, 1)
     ref = json.loads(cli("stability", "-I", "1e-2", "-m", "0.1", "-V", "1", "--json").stdout)
@@ -94,6 +113,10 @@ def test_defaults_are_the_cli_defaults(fn, command, skip):
         if name in skip:
             continue
         assert name in params, f"{command}: --{name} has no Python argument"
-        assert float(params[name].default) == float(default), name
+        mine = params[name].default
+        if isinstance(mine, str):  # a name such as --method's
+            assert mine == default, name
+        else:
+            assert float(mine) == float(default), name
         checked += 1
     assert checked >= 3

@@ -175,6 +175,13 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
                     "  lambda{} = 0 (exact: the flow direction, first tangent column)",
                     j + 1
                 );
+            } else if sp.from_trace == Some(j) {
+                println!(
+                    "  lambda{} = {:+.5e} ± {:.1e} (from the trace: <trace J> minus the others)",
+                    j + 1,
+                    l,
+                    e
+                );
             } else {
                 println!("  lambda{} = {:+.5e} ± {:.1e}", j + 1, l, e);
             }
