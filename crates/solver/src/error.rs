@@ -3,8 +3,10 @@ use serde::Serialize;
 /// Everything that can stop an integration.
 #[derive(Debug, Clone, PartialEq, thiserror::Error, Serialize)]
 pub enum SolverError {
-    #[error("step size too small at t = {t}: h = {h:e}")]
-    StepSizeTooSmall { t: f64, h: f64 },
+    /// `y` is the state the step could not leave: where it lies tells a stiff region from
+    /// a singularity of the problem (for the tape, `v → 0`).
+    #[error("step size too small at t = {t}: h = {h:e}, y = {y:?}")]
+    StepSizeTooSmall { t: f64, h: f64, y: Vec<f64> },
     #[error("maximum number of steps ({max_steps}) reached at t = {t}")]
     TooManySteps { t: f64, max_steps: u64 },
     #[error("the state left the problem's domain at t = {t}: y = {y:?}")]

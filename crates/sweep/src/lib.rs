@@ -64,7 +64,7 @@ pub mod table;
 pub use class::Class;
 pub use classify::{classify, ClassifierSettings};
 pub use definition::{Axes, Axis, Range, SweepDefinition};
-pub use error::{ClassifyError, ErrorKind, SweepError};
+pub use error::{ClassifyError, ErrorKind, SweepError, REST_V_REL};
 pub use lines::Seeded;
 pub use merge::{merge, MergeReport};
 pub use result::{Attractor, ExponentKind, PointError, PointResult};

@@ -128,3 +128,31 @@ fn attractors_of_one_class_are_merged_by_their_numbers() {
     assert!(cycle.same_by_numbers(&other).unwrap().contains("period"));
     assert!(a.same_by_numbers(&cycle).is_none(), "another class");
 }
+
+#[test]
+fn an_orbit_that_runs_into_v_zero_is_named_so() {
+    // A slack tape (u = 0) pulls with k u = 0 against f(v → 0, 4) = 68 − 2·4^1.5 = 52 N
+    // (Eq. (9)), so Eq. (8) drives the front to v = 0 at a finite rate (about f/m = 520 m/s²
+    // from v = 0.01 m/s, i.e. in ~2e-5 s) and no step can continue past it. The point is
+    // `failed` with its own kind and the state where it stopped, not a solver breakdown.
+    let one = ClassifierSettings {
+        starts: vec![StartKind::FixedPoint],
+        ..ClassifierSettings::default()
+    };
+    let p = cycle_point();
+    let seed = [0.0, p.velocity / 0.1, 0.0, 0.01];
+    let r = classify_seeded(&p, &one, Some(seed));
+    show(&r);
+    assert_eq!(r.class, Class::Failed);
+    let e = r.error.unwrap();
+    assert_eq!(e.kind, peel_sweep::ErrorKind::ReachesRest, "{}", e.message);
+    assert!(e.message.starts_with("the orbit runs into v = 0 at t = "));
+    let t: f64 = e.message["the orbit runs into v = 0 at t = ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(t > 0.0 && t < 1e-3, "stopped at t = {t}");
+    assert!(r.evidence.chain.last().unwrap().contains("runs into v = 0"));
+}

@@ -37,7 +37,11 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
             let (h, last) = self.next_step_size();
             let h_min = self.cfg.h_min_rel * self.t.abs().max(1.0);
             if h < h_min && !last {
-                return Err(SolverError::StepSizeTooSmall { t: self.t, h });
+                return Err(SolverError::StepSizeTooSmall {
+                    t: self.t,
+                    h,
+                    y: self.y.to_vec(),
+                });
             }
             self.stats.n_steps += 1;
             let attempt = self.attempt(h);
