@@ -19,6 +19,15 @@
 //!
 //! `M_c` is evaluated by one FFT cross-correlation per `c` (`O(N log N)`, not `O(N n_cut)`):
 //! `|z(j+n) − z(j)|² = |z(j+n)|² + |z(j)|² − 2 Re z(j+n) z̄(j)`.
+//!
+//! The test sees growth of `M_c(n)` over lags `n ≤ n_cut` only. A periodic series whose
+//! period `P` is longer than that window has not repeated within it, and its translation
+//! variables drift across the window like a random walk: `K ≈ 1` with a small spread, exactly
+//! as for chaos (a series of `N = 30 000` points repeating every `P ≥ 3 000` gives
+//! `K > 0.98`; `P ≤ 200` gives `K < 0.02`: the tests below). So the test also looks for a
+//! repeat of the series itself ([`ZeroOne::period`]), and a `K` near 1 beside one says only
+//! that the period is beyond the window, not that the dynamics are chaotic. The test needs
+//! `N ≫ 10 P` (Gottwald & Melbourne 2009, Sect. 5, on the length a periodic signal needs).
 
 use rustfft::num_complex::Complex64;
 use rustfft::FftPlanner;
@@ -36,11 +45,16 @@ pub struct ZeroOne {
     pub n: usize,
     /// Frequencies tried.
     pub n_c: usize,
+    /// The smallest lag `P ≤ N/2` at which the series' last half repeats itself within the
+    /// tolerance, if any ([`repeat_period`]): the series is periodic, whatever `K` says.
+    #[serde(default)]
+    pub period: Option<usize>,
 }
 
-/// Run the test on `phi` with `n_c` frequencies. `None` for fewer than 100 values or a
+/// Run the test on `phi` with `n_c` frequencies, and look for a repeat of `phi` within
+/// `repeat_tol` (relative to its largest magnitude). `None` for fewer than 100 values or a
 /// constant series (no dynamics to test).
-pub fn zero_one_test(phi: &[f64], n_c: usize) -> Option<ZeroOne> {
+pub fn zero_one_test(phi: &[f64], n_c: usize, repeat_tol: f64) -> Option<ZeroOne> {
     let n = phi.len();
     if n < 100 || n_c == 0 {
         return None;
@@ -91,7 +105,22 @@ pub fn zero_one_test(phi: &[f64], n_c: usize) -> Option<ZeroOne> {
         k_iqr: q(0.75) - q(0.25),
         n,
         n_c,
+        period: repeat_period(phi, repeat_tol),
     })
+}
+
+/// The smallest `P ≤ N/2` with `|φ(j) − φ(j−P)| ≤ tol · max|φ|` for every `j` of the last
+/// half of the series (so at least one whole period is confirmed), if any. Each lag is
+/// refuted at its first mismatch, from the newest point back, so a chaotic series costs
+/// `O(N)` in all.
+pub fn repeat_period(phi: &[f64], tol: f64) -> Option<usize> {
+    let n = phi.len();
+    let scale = phi.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let eps = tol * scale;
+    if !(eps > 0.0) {
+        return None;
+    }
+    (1..=n / 2).find(|&p| (n / 2..n).rev().all(|j| (phi[j] - phi[j - p]).abs() <= eps))
 }
 
 fn median(sorted: &[f64]) -> f64 {
@@ -203,10 +232,10 @@ mod tests {
     /// (K close to 1) and has an attracting period-8 orbit at r = 3.55 and period 3 at 3.83.
     #[test]
     fn logistic_map_chaotic_and_periodic() {
-        let k = zero_one_test(&logistic(3.97, 5000), 100).unwrap();
+        let k = zero_one_test(&logistic(3.97, 5000), 100, 1e-5).unwrap();
         assert!(k.k > 0.95, "r = 3.97: K = {}", k.k);
         for r in [3.55, 3.83, 3.5] {
-            let k = zero_one_test(&logistic(r, 5000), 100).unwrap();
+            let k = zero_one_test(&logistic(r, 5000), 100, 1e-5).unwrap();
             assert!(k.k < 0.05, "r = {r}: K = {}", k.k);
         }
     }
@@ -219,7 +248,7 @@ mod tests {
         let phi: Vec<f64> = (0..5000)
             .map(|j| (w1 * j as f64).cos() + 0.5 * (w2 * j as f64).sin())
             .collect();
-        let k = zero_one_test(&phi, 100).unwrap();
+        let k = zero_one_test(&phi, 100, 1e-5).unwrap();
         assert!(k.k < 0.1, "K = {}", k.k);
     }
 
@@ -261,7 +290,37 @@ mod tests {
 
     #[test]
     fn short_or_constant_series_give_none() {
-        assert!(zero_one_test(&[1.0; 50], 10).is_none());
-        assert!(zero_one_test(&[2.5; 500], 10).is_none());
+        assert!(zero_one_test(&[1.0; 50], 10, 1e-5).is_none());
+        assert!(zero_one_test(&[2.5; 500], 10, 1e-5).is_none());
+    }
+
+    /// A cycle of random values (mean 300, spread 1, like the tape's section force): with
+    /// `N = 30 000` points, `K` is near 0 for `P ≤ 200` and near 1 with a small spread for
+    /// `P ≥ 3 000 = n_cut`, where the test cannot see the repeat; the repeat itself is found
+    /// at every `P ≤ N/2`, and none in a chaotic series.
+    #[test]
+    fn a_period_beyond_the_window_looks_chaotic_and_its_repeat_is_found() {
+        let mut s = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (p, k_lo, k_hi) in [(49, -1.0, 0.02), (200, -1.0, 0.05), (3000, 0.95, 1.0)] {
+            let cycle: Vec<f64> = (0..p).map(|_| 300.0 + next()).collect();
+            let phi: Vec<f64> = (0..30_000).map(|j| cycle[j % p]).collect();
+            let z = zero_one_test(&phi, 100, 1e-5).unwrap();
+            assert!(z.k >= k_lo && z.k <= k_hi, "P = {p}: K = {}", z.k);
+            assert_eq!(z.period, Some(p), "P = {p}");
+        }
+        let chaos = zero_one_test(&logistic(3.97, 30_000), 100, 1e-5).unwrap();
+        assert_eq!(chaos.period, None);
+        // A near repeat (one value off by 10 tolerances) is no repeat.
+        let mut phi: Vec<f64> = (0..1000).map(|j| (j % 7) as f64).collect();
+        phi[900] += 6.0 * 1e-4;
+        assert_eq!(repeat_period(&phi, 1e-5), None);
+        phi[900] -= 6.0 * 1e-4;
+        assert_eq!(repeat_period(&phi, 1e-5), Some(7));
     }
 }

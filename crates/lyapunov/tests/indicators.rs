@@ -58,8 +58,9 @@ fn lorenz_is_chaotic_by_both_indicators() {
         (0.05, 1024),
     );
     assert!(series.len() > 2000, "{} crossings", series.len());
-    let k = zero_one_test(&series, 100).unwrap();
+    let k = zero_one_test(&series, 100, 1e-5).unwrap();
     assert!(k.k > 0.9 && k.k_iqr < 0.2, "{k:?}");
+    assert_eq!(k.period, None, "a chaotic series does not repeat");
     let b = welch.summary(0.02).unwrap().broadband_fraction;
     assert!(b > 0.1, "broadband fraction {b}");
 }
@@ -81,14 +82,16 @@ fn tape_chaotic_and_periodic_points_by_both_indicators() {
             |y| 1000.0 * y[2],
             (2e-3, 4096),
         );
-        let k = zero_one_test(&series, 100).unwrap();
+        let k = zero_one_test(&series, 100, 1e-5).unwrap();
         let b = welch.summary(0.02).unwrap().broadband_fraction;
         eprintln!("m = {m}: {} slips, {k:?}, broadband {b:.2e}", series.len());
         if chaotic {
             assert!(k.k > 0.9, "{k:?}");
             assert!(b > 0.03, "{b}");
+            assert_eq!(k.period, None, "{k:?}");
         } else {
             assert!(k.k < 0.1, "{k:?}");
+            assert_eq!(k.period, Some(4), "the 4-slip cycle repeats: {k:?}");
             assert!(b < 1e-2, "{b}");
         }
     }

@@ -275,7 +275,7 @@ pub(super) fn run(
     ctx.stats += *tr.solver().stats();
     evidence.flow_defect = out.spectrum.as_ref().and_then(|sp| sp.flow_defect);
     if indicators {
-        out.zero_one = zero_one_test(&section.series(), 100);
+        out.zero_one = zero_one_test(&section.series(), 100, s.section_tol);
         out.psd = welch.summary(0.02);
     }
     out.evidence = evidence;

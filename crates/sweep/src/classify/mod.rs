@@ -360,8 +360,14 @@ fn describe_indicators(ctx: &Ctx<'_>, m: &Measured, against: &[&str]) -> String 
     format!(
         "Second indicators: 0–1 test K = {} ({}), broadband fraction of F {} ({}){}.",
         m.zero_one.as_ref().map_or("—".into(), |z| format!(
-            "{:.3} (IQR {:.3}, {} points)",
-            z.k, z.k_iqr, z.n
+            "{:.3} (IQR {:.3}, {} points{})",
+            z.k,
+            z.k_iqr,
+            z.n,
+            z.period.map_or(String::new(), |p| format!(
+                "; the series repeats every {p} crossings, against the test's window of {}",
+                z.n / 10
+            ))
         )),
         ctx.ev
             .zero_one

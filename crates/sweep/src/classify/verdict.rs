@@ -10,7 +10,9 @@
 //!
 //! Second indicators: the 0–1 test's `K` says chaotic at `K ≥ zero_one_chaotic`, regular at
 //! `K ≤ zero_one_regular`, each only with an interquartile range over the frequencies of at
-//! most `zero_one_iqr_max` and at least `zero_one_min_points` section points; the spectrum of
+//! most `zero_one_iqr_max` and at least `zero_one_min_points` section points, and chaotic
+//! only for a series that does not repeat itself within `section_tol` (a cycle longer than the
+//! test's window gives `K ≈ 1` too; see `peel_lyapunov::zero_one`); the spectrum of
 //! `F` says chaotic above `broadband_chaotic`, regular below `broadband_lines`. A class from
 //! the exponents that an indicator contradicts is not given (the point is `undecided`).
 
@@ -44,7 +46,11 @@ pub fn zero_one_indication(z: &ZeroOne, s: &ClassifierSettings) -> Indication {
     if z.n < s.zero_one_min_points || z.k_iqr > s.zero_one_iqr_max {
         Indication::Inconclusive
     } else if z.k >= s.zero_one_chaotic {
-        Indication::Chaotic
+        if z.period.is_some() {
+            Indication::Inconclusive
+        } else {
+            Indication::Chaotic
+        }
     } else if z.k <= s.zero_one_regular {
         Indication::Regular
     } else {
@@ -110,6 +116,7 @@ mod tests {
             k_iqr: iqr,
             n,
             n_c: 100,
+            period: None,
         };
         assert_eq!(
             zero_one_indication(&z(0.99, 0.01, 5000), &s),
@@ -127,6 +134,21 @@ mod tests {
             zero_one_indication(&z(0.99, 0.01, 500), &s),
             Indication::Inconclusive
         );
+        // K near 1 from a series that repeats every 3 100 points: a cycle longer than the
+        // test's window, not chaos.
+        let long_cycle = ZeroOne {
+            period: Some(3100),
+            ..z(0.996, 0.004, 29_927)
+        };
+        assert_eq!(
+            zero_one_indication(&long_cycle, &s),
+            Indication::Inconclusive
+        );
+        let short_cycle = ZeroOne {
+            period: Some(4),
+            ..z(0.001, 0.004, 29_927)
+        };
+        assert_eq!(zero_one_indication(&short_cycle, &s), Indication::Regular);
         let p = |b: f64| SpectrumSummary {
             broadband_fraction: b,
             segments: 10,
