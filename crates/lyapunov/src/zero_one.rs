@@ -117,7 +117,7 @@ pub fn repeat_period(phi: &[f64], tol: f64) -> Option<usize> {
     let n = phi.len();
     let scale = phi.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     let eps = tol * scale;
-    if !(eps > 0.0) {
+    if eps.is_nan() || eps <= 0.0 {
         return None;
     }
     (1..=n / 2).find(|&p| (n / 2..n).rev().all(|j| (phi[j] - phi[j - p]).abs() <= eps))
