@@ -75,6 +75,11 @@ paper-figures:
 bench-peers:
     bash bench/peers/run.sh
 
+# peel's NDF/BDF against Rodas4, Rodas5P and diffsol's BDF, state only, one run
+# (BENCHMARKS.md section 6). About 3 minutes.
+bench-bdf:
+    bash bench/peers/bdf.sh
+
 # Steps per simulated second over m and I at V = 1 and 4, and the grid's CPU per point by m
 # (BENCHMARKS.md section 4, "How the cost grows"). About 2 minutes.
 bench-cost:

@@ -23,7 +23,7 @@ use cpu_time::ProcessTime;
 use model::Tape;
 use peel_lyapunov::{initial_tangents, spectrum, Settings, ZeroMode};
 use peel_model::{Params, Problem, TapeModel};
-use peel_solver::{Config, Method, Rodas};
+use peel_solver::{Bdf, Config, Method, Rodas};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::time::Instant;
@@ -226,6 +226,25 @@ fn run(init: &Init, tool: &str, name: &str, rtol: f64, span: f64) -> serde_json:
             let cfg = peel_config(rtol).with_method(peel_method(tool).unwrap());
             timed(|| {
                 let mut s = Rodas::new(&model, cfg.clone(), p.t0, p.y0).unwrap();
+                let y = s.integrate_to(t1).unwrap();
+                let st = s.stats();
+                (
+                    y.to_vec(),
+                    Work {
+                        steps: st.n_accepted,
+                        attempts: st.n_steps,
+                        nfev: st.n_rhs,
+                        njev: st.n_jac,
+                        nlu: st.n_lu,
+                    },
+                )
+            })
+        }
+        "peel-bdf" => {
+            let model = p.peel_model();
+            let cfg = peel_config(rtol);
+            timed(|| {
+                let mut s = Bdf::new(&model, cfg.clone(), p.t0, p.y0).unwrap();
                 let y = s.integrate_to(t1).unwrap();
                 let st = s.stats();
                 (

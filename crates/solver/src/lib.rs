@@ -37,10 +37,14 @@
 //!   in `solver/` (the step loop, one attempt, the step-size controller, the tangents, the
 //!   dense output), the methods' coefficients ([`Method`]: Rodas4, Rodas5P) and their order
 //!   conditions in `tableau/`.
+//! - [`Bdf`]: a variable-order NDF/BDF (orders 1–5, Shampine & Reichelt 1997) with Jacobian
+//!   reuse, for the state alone: the multistep alternative measured against Rodas at tight
+//!   tolerances (BENCHMARKS.md).
 //! - [`events`]: zero crossings of a function of the state, located on the dense output.
 //! - [`problems`]: the standard test problems shared by tests and benches.
 //! - [`SolverError`]: why an integration stopped.
 
+pub mod bdf;
 mod config;
 mod error;
 pub mod events;
@@ -52,6 +56,7 @@ mod solver;
 mod stats;
 mod tableau;
 
+pub use bdf::Bdf;
 pub use config::{Config, Controller, Tol};
 pub use error::SolverError;
 pub use problem::{JacobianDerivative, OutOfDomain, Problem};

@@ -1,14 +1,15 @@
 //! `Rodas::step()` allocates nothing: a counting global allocator (`stats_alloc`, which wraps
 //! `System` and counts in `AtomicUsize`s; the workspace forbids `unsafe_code`, so no own
 //! `unsafe impl GlobalAlloc` is possible) is read around thousands of steps of the tape model,
-//! state only, with four tangent columns attached, and with an event detector watching.
+//! state only, with four tangent columns attached, and with an event detector watching; and
+//! `Bdf::step()` on the state.
 //!
 //! Everything runs in one `#[test]`: the counters are global, and a second test thread (or
 //! libtest's main thread reporting a finished test) would allocate inside the measured loop.
 
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Config, Method, Problem, Rodas, StepOutcome};
+use peel_solver::{Bdf, Config, Method, Problem, Rodas, StepOutcome};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 use std::alloc::System;
 use std::hint::black_box;
@@ -73,6 +74,32 @@ fn assert_steps_allocate_nothing<P: Problem<4>>(
 fn steps_do_not_allocate() {
     for method in Method::ALL {
         steps_do_not_allocate_with(method);
+    }
+    bdf_steps_do_not_allocate();
+}
+
+/// The NDF/BDF's steps (state only), at both points, after a transient.
+fn bdf_steps_do_not_allocate() {
+    for (i, m, v) in [(1e-2, 0.1, 1.0), (1e-3, 1e-4, 1.0)] {
+        let p = model(i, m, v);
+        let mut s = Bdf::new(&p, config(Method::Rodas4), 0.0, start(&p)).unwrap();
+        s.integrate_to(1.0).unwrap();
+        let before = s.stats().n_accepted;
+        let region = Region::new(GLOBAL);
+        for _ in 0..STEPS {
+            s.step(1e9).unwrap();
+        }
+        let change = region.change();
+        assert_eq!(s.stats().n_accepted - before, u64::from(STEPS));
+        assert_eq!(
+            (
+                change.allocations,
+                change.reallocations,
+                change.deallocations
+            ),
+            (0, 0, 0),
+            "BDF at ({i}, {m}, {v}): {STEPS} steps touched the heap: {change:?}"
+        );
     }
 }
 

@@ -14,6 +14,7 @@
 //! computed (independent SciPy Radau runs), and an independent NumPy Rodas4 with Hairer's
 //! step-size controller used to judge the step counts.
 
+mod bdf;
 mod common;
 mod dense_output;
 mod linear;

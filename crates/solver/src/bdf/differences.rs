@@ -1,0 +1,126 @@
+//! The NDF coefficients and the backward-difference array's change of step size
+//! (Shampine & Reichelt 1997, Sect. 2.3).
+
+use super::{MAX_ORDER, ROWS};
+
+/// `κ` of the numerical differentiation formulas of orders 1–5 (Shampine & Reichelt 1997,
+/// Table 1: the values that keep the BDF's stability angle while cutting its error constant);
+/// order 0 is a placeholder, and `κ = 0` everywhere gives the BDFs.
+const KAPPA: [f64; MAX_ORDER + 2] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0, 0.0];
+
+/// The per-order constants of the formulas.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Coeffs {
+    /// `γ_k = Σ_{j≤k} 1/j`.
+    pub gamma: [f64; MAX_ORDER + 2],
+    /// `α_k = (1 − κ_k) γ_k`: the formula is `α_k (y_{n+1} − y⁽⁰⁾) = h f(y_{n+1}) − ψ`.
+    pub alpha: [f64; MAX_ORDER + 2],
+    /// The local error of order `k` is `(κ_k γ_k + 1/(k+1)) ∇^{k+1} y_{n+1}`.
+    pub error_const: [f64; MAX_ORDER + 2],
+}
+
+impl Coeffs {
+    pub fn new(ndf: bool) -> Coeffs {
+        let mut c = Coeffs {
+            gamma: [0.0; MAX_ORDER + 2],
+            alpha: [0.0; MAX_ORDER + 2],
+            error_const: [0.0; MAX_ORDER + 2],
+        };
+        for k in 0..=MAX_ORDER + 1 {
+            let kappa = if ndf { KAPPA[k] } else { 0.0 };
+            c.gamma[k] = (1..=k).map(|j| 1.0 / j as f64).sum();
+            c.alpha[k] = (1.0 - kappa) * c.gamma[k];
+            c.error_const[k] = kappa * c.gamma[k] + 1.0 / (k as f64 + 1.0);
+        }
+        c
+    }
+}
+
+/// `R(ρ)` of Shampine & Reichelt (1997), Eq. (2.8): `R_ij = Π_{r=1..i} (r − 1 − jρ)/r` for
+/// `i, j = 0 … k` (row 0 ones). `D ← (R(ρ) U)ᵀ D`, with `U = R(1)`, turns the differences for
+/// step `h` into those for `ρ h` (Eq. 2.9).
+fn r_matrix(order: usize, rho: f64, r: &mut [[f64; MAX_ORDER + 1]; MAX_ORDER + 1]) {
+    for j in 0..=order {
+        r[0][j] = 1.0;
+    }
+    for i in 1..=order {
+        r[i][0] = 0.0;
+        for j in 1..=order {
+            r[i][j] = r[i - 1][j] * ((i as f64 - 1.0) - rho * j as f64) / i as f64;
+        }
+    }
+}
+
+/// Rescale the first `order + 1` rows of `d` from step `h` to `rho · h`.
+pub(crate) fn change_step<const N: usize>(d: &mut [[f64; N]; ROWS], order: usize, rho: f64) {
+    let mut r = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
+    let mut u = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
+    r_matrix(order, rho, &mut r);
+    r_matrix(order, 1.0, &mut u);
+    let mut ru = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
+    for i in 0..=order {
+        for j in 0..=order {
+            ru[i][j] = (0..=order).map(|l| r[i][l] * u[l][j]).sum();
+        }
+    }
+    let old = *d;
+    for (i, row) in d.iter_mut().enumerate().take(order + 1) {
+        for (c, x) in row.iter_mut().enumerate() {
+            *x = (0..=order).map(|j| ru[j][i] * old[j][c]).sum();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Backward differences of samples of `p` at `t0, t0 − h, t0 − 2h, …`.
+    fn differences(p: impl Fn(f64) -> f64, t0: f64, h: f64, order: usize) -> [[f64; 1]; ROWS] {
+        let mut vals: Vec<f64> = (0..=order).map(|i| p(t0 - i as f64 * h)).collect();
+        let mut d = [[0.0; 1]; ROWS];
+        d[0][0] = vals[0];
+        for k in 1..=order {
+            for i in 0..=order - k {
+                vals[i] -= vals[i + 1];
+            }
+            d[k][0] = vals[0];
+        }
+        d
+    }
+
+    /// On a polynomial of degree `k` the differences of order `≤ k` for step `ρh` are exact,
+    /// so rescaling must reproduce the differences computed directly at the new spacing.
+    #[test]
+    fn rescaled_differences_are_those_of_the_new_step() {
+        let c = [1.0, 2.0, -0.5, 0.3, -0.07, 0.02];
+        for order in 1..=5usize {
+            // Degree `order`: its interpolant through `order + 1` points is itself.
+            let p = |t: f64| (0..=order).map(|j| c[j] * t.powi(j as i32)).sum::<f64>();
+            for rho in [0.3, 0.5, 1.0, 1.7, 2.0] {
+                let mut d = differences(p, 1.0, 0.1, order);
+                change_step(&mut d, order, rho);
+                let want = differences(p, 1.0, 0.1 * rho, order);
+                for k in 0..=order {
+                    assert!(
+                        (d[k][0] - want[k][0]).abs() < 1e-12,
+                        "order {order}, rho {rho}, row {k}: {} vs {}",
+                        d[k][0],
+                        want[k][0]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn coefficients_of_order_one_and_the_bdf_limit() {
+        let c = Coeffs::new(true);
+        assert!((c.gamma[3] - 11.0 / 6.0).abs() < 1e-15);
+        assert!((c.alpha[1] - 1.185).abs() < 1e-15);
+        let b = Coeffs::new(false);
+        // BDF: error constants 1/(k+1).
+        assert!((b.error_const[2] - 1.0 / 3.0).abs() < 1e-15);
+        assert_eq!(c.alpha[5], b.alpha[5]);
+    }
+}

@@ -1,0 +1,250 @@
+//! A variable-order, quasi-constant-step NDF/BDF integrator (orders 1–5) with Jacobian
+//! reuse: the form of Shampine & Reichelt, "The MATLAB ODE suite", SIAM J. Sci. Comput. 18
+//! (1997) 1, Sect. 2 (ode15s), the family LSODE and diffsol's BDF belong to. For the state
+//! alone (no tangents, no events, `M = I`): it exists to measure whether a multistep method
+//! beats the Rosenbrock methods on the tape at tight tolerances (BENCHMARKS.md).
+//!
+//! With `∇` the backward difference, `y⁽⁰⁾ = Σ_{j≤k} ∇^j y_n` the prediction and
+//! `γ_k = Σ_{j≤k} 1/j`, a step of order `k` solves (Eq. 2.4 there, `κ_k` the NDF constant)
+//!
+//! ```text
+//! Σ_{m=1..k} (1/m) ∇^m y_{n+1} − κ_k γ_k (y_{n+1} − y⁽⁰⁾) = h f(y_{n+1}),
+//! i.e. (1 − κ_k) γ_k d = h f(y⁽⁰⁾ + d) − Σ_{m=1..k} γ_m ∇^m y_n,   d = y_{n+1} − y⁽⁰⁾,
+//! ```
+//!
+//! by a simplified Newton iteration with `I − h/((1 − κ_k) γ_k) J`, `J` kept from step to
+//! step and refreshed only when the iteration fails to converge (the LU is refactored after
+//! a change of step size or order). The local error is `(κ_k γ_k + 1/(k+1)) d`; after an
+//! accepted step the orders `k − 1`, `k`, `k + 1` are compared through `∇^k y_{n+1}` and
+//! `∇^{k+2} y_{n+1}` and the one allowing the largest step is taken. A change of step size
+//! rescales the difference array by `(R U)ᵀ` (Eqs. 2.8–2.9; `differences.rs`).
+
+mod differences;
+mod step;
+
+use crate::linalg::Lu;
+use crate::{Config, OutOfDomain, Problem, SolverError, Stats};
+use differences::Coeffs;
+
+/// The highest order.
+pub(crate) const MAX_ORDER: usize = 5;
+/// Rows of the difference array: `∇⁰ … ∇^{MAX_ORDER+2}`.
+pub(crate) const ROWS: usize = MAX_ORDER + 3;
+
+/// The NDF/BDF integrator over a [`Problem`] (module docs). Tolerances, `h0`, `h_max`,
+/// `h_min_rel` and `max_steps` come from [`Config`]; the Rosenbrock-only settings are ignored.
+pub struct Bdf<'a, P: Problem<N>, const N: usize> {
+    problem: &'a P,
+    cfg: Config,
+    rtol: [f64; N],
+    atol: [f64; N],
+    coeffs: Coeffs,
+    newton_tol: f64,
+    t: f64,
+    /// Backward differences at `t`: row `j` is `∇^j y_n` for the step `h`.
+    d: [[f64; N]; ROWS],
+    order: usize,
+    h: f64,
+    /// Steps taken since the last change of step size or order.
+    n_equal: usize,
+    jac: [[f64; N]; N],
+    /// The LU of `I − (h/α_k) J` for the current `h`, order and `J`, when it is current.
+    lu: Lu<N>,
+    lu_current: bool,
+    stats: Stats,
+}
+
+impl<P: Problem<N>, const N: usize> std::fmt::Debug for Bdf<'_, P, N> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Bdf")
+            .field("t", &self.t)
+            .field("y", &self.d[0])
+            .field("order", &self.order)
+            .field("h", &self.h)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
+    /// An NDF integrator from `y0` at `t0` (the BDFs with [`Bdf::new_bdf`]).
+    pub fn new(problem: &'a P, cfg: Config, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
+        Self::with_formulas(problem, cfg, t0, y0, true)
+    }
+
+    /// The same with the plain BDFs (`κ = 0`).
+    pub fn new_bdf(
+        problem: &'a P,
+        cfg: Config,
+        t0: f64,
+        y0: [f64; N],
+    ) -> Result<Self, SolverError> {
+        Self::with_formulas(problem, cfg, t0, y0, false)
+    }
+
+    fn with_formulas(
+        problem: &'a P,
+        cfg: Config,
+        t0: f64,
+        y0: [f64; N],
+        ndf: bool,
+    ) -> Result<Self, SolverError> {
+        cfg.validate()?;
+        let rtol = cfg.rtol.resolve::<N>("rtol")?;
+        let atol = cfg.atol.resolve::<N>("atol")?;
+        if rtol.iter().any(|&r| r <= 0.0) {
+            return Err(SolverError::InvalidConfig {
+                field: "rtol",
+                reason: "every component must be > 0".into(),
+            });
+        }
+        if problem.mass_matrix().is_some() {
+            return Err(SolverError::InvalidConfig {
+                field: "mass_matrix",
+                reason: "the BDF integrator handles y' = f(y) only".into(),
+            });
+        }
+        if !t0.is_finite() {
+            return Err(SolverError::InvalidTime {
+                reason: format!("t0 = {t0} is not finite"),
+            });
+        }
+        if let Some((index, &value)) = y0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SolverError::InvalidInitialState { index, value });
+        }
+        let out = |_: OutOfDomain| SolverError::OutOfDomain {
+            t: t0,
+            y: y0.to_vec(),
+        };
+        let mut f0 = [0.0; N];
+        problem.rhs_inplace(&y0, &mut f0).map_err(out)?;
+        let mut jac = [[0.0; N]; N];
+        problem.jacobian_inplace(&y0, &mut jac).map_err(out)?;
+        // Shampine & Reichelt's Newton tolerance, in scipy's form: a fraction of the local
+        // error allowed, not below what roundoff permits.
+        let r_min = rtol.iter().copied().fold(f64::INFINITY, f64::min);
+        let newton_tol = (10.0 * f64::EPSILON / r_min).max(0.03_f64.min(r_min.sqrt()));
+        let mut s = Bdf {
+            problem,
+            rtol,
+            atol,
+            coeffs: Coeffs::new(ndf),
+            newton_tol,
+            t: t0,
+            d: [[0.0; N]; ROWS],
+            order: 1,
+            h: 0.0,
+            n_equal: 0,
+            jac,
+            lu: Lu::zeroed(),
+            lu_current: false,
+            stats: Stats {
+                n_rhs: 1,
+                n_jac: 1,
+                ..Stats::default()
+            },
+            cfg,
+        };
+        s.h = match s.cfg.h0 {
+            Some(h) => h,
+            None => s.starting_step(&y0, &f0),
+        }
+        .min(s.cfg.h_max);
+        s.d[0] = y0;
+        for i in 0..N {
+            s.d[1][i] = s.h * f0[i];
+        }
+        Ok(s)
+    }
+
+    /// Hairer, Nørsett & Wanner I, Sect. II.4 (the starting step of order 1).
+    fn starting_step(&mut self, y0: &[f64; N], f0: &[f64; N]) -> f64 {
+        let d0 = self.norm(y0, y0);
+        let d1 = self.norm(f0, y0);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
+        let mut y1 = [0.0; N];
+        for i in 0..N {
+            y1[i] = y0[i] + h0 * f0[i];
+        }
+        let mut f1 = [0.0; N];
+        self.stats.n_rhs += 1;
+        if self.problem.rhs_inplace(&y1, &mut f1).is_err() {
+            return h0 * 0.01;
+        }
+        let mut diff = [0.0; N];
+        for i in 0..N {
+            diff[i] = f1[i] - f0[i];
+        }
+        let d2 = self.norm(&diff, y0) / h0;
+        let h1 = if d1.max(d2) <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).sqrt()
+        };
+        (100.0 * h0).min(h1)
+    }
+
+    /// The RMS norm of `v` scaled by `atol + rtol |y|`.
+    fn norm(&self, v: &[f64; N], y: &[f64; N]) -> f64 {
+        let mut s = 0.0;
+        for i in 0..N {
+            let sc = self.atol[i] + self.rtol[i] * y[i].abs();
+            s += (v[i] / sc).powi(2);
+        }
+        (s / N as f64).sqrt()
+    }
+
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+    pub fn y(&self) -> &[f64; N] {
+        &self.d[0]
+    }
+    /// The order the next step will use.
+    pub fn order(&self) -> usize {
+        self.order
+    }
+    /// The step size the next step will try.
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+    pub fn stats(&self) -> &Stats {
+        &self.stats
+    }
+
+    /// Integrate to exactly `t_end` and return the state there.
+    pub fn integrate_to(&mut self, t_end: f64) -> Result<[f64; N], SolverError> {
+        if !(t_end.is_finite() && t_end >= self.t) {
+            return Err(SolverError::InvalidTime {
+                reason: format!("stop time {t_end} is not after t = {}", self.t),
+            });
+        }
+        while self.t < t_end {
+            self.step(t_end)?;
+        }
+        Ok(self.d[0])
+    }
+
+    /// The interpolating polynomial of the last step at `t` in `[t − h_last, t]` (and a
+    /// little beyond): `y_n + Σ_{j=1..k} ∇^j y_n Π_{i<j} (t − t_n + i h)/((i + 1) h)`, the
+    /// backward-difference form of the polynomial through the last `k + 1` points.
+    pub fn dense_output(&self, t: f64) -> [f64; N] {
+        let mut y = self.d[0];
+        let mut p = 1.0;
+        for j in 1..=self.order {
+            let i = (j - 1) as f64;
+            p *= (t - self.t + i * self.h) / ((i + 1.0) * self.h);
+            for c in 0..N {
+                y[c] += self.d[j][c] * p;
+            }
+        }
+        y
+    }
+}
+
+#[cfg(test)]
+mod tests;
