@@ -100,11 +100,11 @@ def markdown(res, groups, targets):
           "(error, time) points interpolated in log–log (marked * where the error lies outside peel's "
           "measured range and the end segment is extrapolated). `same rtol` = CPU ratio at equal rtol.")
         w("")
-        w("| tool | rtol | error | wall ms | CPU ms | steps | µs/step (CPU) | RHS evals | n | ratio CPU | ratio wall | same rtol | peel steps at this error | ratio CPU vs Rodas5P |")
-        w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        w("| tool | rtol | error | wall ms | CPU ms | steps | µs/step (CPU) | RHS evals | n | ratio CPU | ratio wall | same rtol | peel steps at this error | ratio CPU vs Rodas5P | ratio CPU vs NDF |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows:
             if "failed" in r:
-                w(f"| {r['tool']} | {r['rtol']:g} | failed: {r['failed'][:80]} | | | | | | | | | | | |")
+                w(f"| {r['tool']} | {r['rtol']:g} | failed: {r['failed'][:80]} | | | | | | | | | | | | |")
                 continue
             steps = r["work"].get("steps")
             st = g(steps) if steps is not None else (f"≈{g(r['steps_est'])}†" if r.get("steps_est") else "–")
@@ -114,11 +114,13 @@ def markdown(res, groups, targets):
             same = "" if base or "ratio_cpu_same_rtol" not in r else f"{r['ratio_cpu_same_rtol']:.1f}"
             r5 = (f"{r['ratio_cpu_r5p']:.2f}{'*' if r['ratio_extrapolated_r5p'] else ''}"
                   if "ratio_cpu_r5p" in r else "")
+            rb = (f"{r['ratio_cpu_bdf']:.2f}{'*' if r['ratio_extrapolated_bdf'] else ''}"
+                  if "ratio_cpu_bdf" in r else "")
             us = r.get("us_per_step_cpu")
             name = f"**{r['tool']}**" if r["tool"].startswith("peel") else r["tool"]
             w(f"| {name} | {r['rtol']:g} | {g(r['err'])} | {ms(r['wall'])} "
               f"| {ms(r['cpu'])} | {st} | {'–' if us is None else f'{us:.2f}'} | {g(r['work'].get('nfev'))} | {r['n']} "
-              f"| {ratio} | {ratio_w} | {same} | {'' if base else g(round(r['peel_steps_at_err']))} | {r5} |")
+              f"| {ratio} | {ratio_w} | {same} | {'' if base else g(round(r['peel_steps_at_err']))} | {r5} | {rb} |")
         w("")
         w("† numbalsoda reports no step count; the step count is SciPy LSODA's at the same tolerance "
           "(same LSODA algorithm; compare the RHS counts).")
@@ -129,15 +131,16 @@ def markdown(res, groups, targets):
       "and the median ratio. Only rows with an interpolated (not extrapolated) ratio count.")
     w("")
     w("| point | peers | target | vs Rodas4: smallest ratio (tool, rtol) | median | met? "
-      "| vs Rodas5P: smallest ratio (tool, rtol) | median | met? |")
-    w("|---|---|---|---|---|---|---|---|---|")
+      "| vs Rodas5P: smallest ratio (tool, rtol) | median | met? "
+      "| vs NDF: smallest ratio (tool, rtol) | median | met? |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|")
     summary = []
     for name in names:
         for grp, tl in groups.items():
             tgt = targets[grp]
             tdesc = "ahead (>1×)" if tgt == 1 else f"≥{tgt:g}×"
             cells = []
-            for sfx in ("", "_r5p"):
+            for sfx in ("", "_r5p", "_bdf"):
                 key = "ratio_cpu" + sfx
                 rows = [r for r in res["work_precision"] if r["point"] == name and r["tool"] in tl and key in r
                         and not r["ratio_extrapolated" + sfx]]
@@ -152,7 +155,7 @@ def markdown(res, groups, targets):
                 summary.append((name, grp, sfx, best[key], met))
                 cells.append(f"{best[key]:.2f}× ({best['tool']}, {best['rtol']:g}) | {med:.1f}× | "
                              f"{'yes' if met else '**no**'}")
-            w(f"| {POINT_LABEL[name]} | {grp} | {tdesc} | {cells[0]} | {cells[1]} |")
+            w(f"| {POINT_LABEL[name]} | {grp} | {tdesc} | {cells[0]} | {cells[1]} | {cells[2]} |")
     w("")
     w("### Where the ratios come from")
     w("")

@@ -50,8 +50,8 @@ TOLS = [float(x) for x in os.environ.get("PEERS_TOLS", "1e-4,1e-6,1e-8,1e-10").s
 PEEL_TOLS = sorted(set(TOLS) | {10.0 ** -e for e in range(4, 11)}, reverse=True)
 # peel's own rows, each measured at every rtol of PEEL_TOLS: the default method (Rodas4) and
 # Rodas5P. Every other tool's ratios are given against both.
-PEEL_TOOLS = ["peel", "peel-rodas5p"]
-BASELINES = {"peel": "", "peel-rodas5p": "_r5p"}
+PEEL_TOOLS = ["peel", "peel-rodas5p", "peel-bdf"]
+BASELINES = {"peel": "", "peel-rodas5p": "_r5p", "peel-bdf": "_bdf"}
 RUST_PEERS = ["diffsol-bdf", "diffsol-trbdf2", "diffsol-esdirk34", "diffsol-bdf-peelrhs"]
 PY_PEERS = ["scipy-Radau-py", "scipy-BDF-py", "scipy-LSODA-py", "scipy-LSODA-numba", "numbalsoda-lsoda"]
 # A (point, tool, rtol) whose first run takes longer than this (wall s) is not repeated.
@@ -155,7 +155,8 @@ def derive_ratios(wp):
     """Ratios to each of peel's baselines at equal accuracy: the baseline's (error, time) and
     (error, steps) points, sorted by error, interpolated in log-log at each other row's error.
     Keys carry the baseline's suffix (BASELINES): `ratio_cpu` against Rodas4, `ratio_cpu_r5p`
-    against Rodas5P. peel-rodas5p's own rows get the ratios against Rodas4."""
+    against Rodas5P, `ratio_cpu_bdf` against the NDF. peel's other methods' rows get the
+    ratios against Rodas4."""
     for name in sorted({r["point"] for r in wp}):
         for base, sfx in BASELINES.items():
             pe = sorted((r for r in wp if r["point"] == name and r["tool"] == base and "err" in r),
@@ -246,7 +247,7 @@ def main():
         base = one_run(models, p, "peel", CHECK_RTOL, CHECK_T[name])
         ref_check[name] = one_run(models, p, "peel", 1e-13, CHECK_T[name])
         rows = {}
-        for tool in ["peel-rodas5p"] + RUST_PEERS + PY_PEERS + ["scipy-Radau-numba"]:
+        for tool in ["peel-rodas5p", "peel-bdf"] + RUST_PEERS + PY_PEERS + ["scipy-Radau-numba"]:
             # The check is about the model: a tool whose method does not reach the limit at rtol
             # 1e-10 (low order, or a step-size failure) is retried at 1e-12, then 1e-8.
             tries = []
