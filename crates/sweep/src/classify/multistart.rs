@@ -58,6 +58,7 @@ pub(super) fn run(
         match outcome {
             Ok((j, how)) => told.push(format!("`{}` → {}{how}", kind.as_str(), j + 1)),
             Err(e) => {
+                let e = e.at_rest(ctx.model.params().velocity);
                 told.push(format!("`{}` stopped ({e})", kind.as_str()));
                 told.extend(chain.last().map(|c| format!("(its last evidence: {c})")));
                 r.error.get_or_insert(e.into());
