@@ -6,7 +6,55 @@
 //! the dense output's own error. Two crossings inside one step cancel and are missed: the
 //! step sizes of a stick-slip cycle are far shorter than the cycle.
 
-use crate::{Problem, Rodas};
+use crate::{Bdf, Problem, Rodas};
+
+/// What event location needs of an integrator: its last accepted step and the continuous
+/// solution over it.
+pub trait StepView<const N: usize> {
+    fn t(&self) -> f64;
+    fn y(&self) -> &[f64; N];
+    /// Start of the last accepted step.
+    fn t_prev(&self) -> f64;
+    fn y_prev(&self) -> &[f64; N];
+    /// The dense output at `t` in `[t_prev, t]`.
+    fn dense_output_into(&self, t: f64, out: &mut [f64; N]);
+}
+
+impl<P: Problem<N>, const N: usize> StepView<N> for Rodas<'_, P, N> {
+    fn t(&self) -> f64 {
+        Rodas::t(self)
+    }
+    fn y(&self) -> &[f64; N] {
+        Rodas::y(self)
+    }
+    fn t_prev(&self) -> f64 {
+        Rodas::t_prev(self)
+    }
+    fn y_prev(&self) -> &[f64; N] {
+        Rodas::y_prev(self)
+    }
+    fn dense_output_into(&self, t: f64, out: &mut [f64; N]) {
+        Rodas::dense_output_into(self, t, out)
+    }
+}
+
+impl<P: Problem<N>, const N: usize> StepView<N> for Bdf<'_, P, N> {
+    fn t(&self) -> f64 {
+        Bdf::t(self)
+    }
+    fn y(&self) -> &[f64; N] {
+        Bdf::y(self)
+    }
+    fn t_prev(&self) -> f64 {
+        Bdf::t_prev(self)
+    }
+    fn y_prev(&self) -> &[f64; N] {
+        Bdf::y_prev(self)
+    }
+    fn dense_output_into(&self, t: f64, out: &mut [f64; N]) {
+        *out = Bdf::dense_output(self, t);
+    }
+}
 
 /// Which sign changes count.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -53,14 +101,14 @@ impl<G: Fn(&[f64; N]) -> f64, const N: usize> EventDetector<G, N> {
     }
 
     /// Start watching from the solver's current state (call after a restart or a jump).
-    pub fn prime<P: Problem<N>>(&mut self, s: &Rodas<'_, P, N>) {
+    pub fn prime(&mut self, s: &impl StepView<N>) {
         self.g_prev = (self.g)(s.y());
         self.t_prev = s.t();
         self.primed = true;
     }
 
     /// Check the last accepted step of `s` for a crossing.
-    pub fn check<P: Problem<N>>(&mut self, s: &Rodas<'_, P, N>) -> Option<Crossing<N>> {
+    pub fn check(&mut self, s: &impl StepView<N>) -> Option<Crossing<N>> {
         if !self.primed || self.t_prev != s.t_prev() {
             // First call, or steps were taken unseen: start from the step's beginning.
             self.g_prev = (self.g)(s.y_prev());
@@ -84,7 +132,7 @@ impl<G: Fn(&[f64; N]) -> f64, const N: usize> EventDetector<G, N> {
         Some(Crossing { t, y, rising })
     }
 
-    fn refine<P: Problem<N>>(&self, s: &Rodas<'_, P, N>, g0: f64, g1: f64) -> (f64, [f64; N]) {
+    fn refine(&self, s: &impl StepView<N>, g0: f64, g1: f64) -> (f64, [f64; N]) {
         let (mut a, mut b) = (s.t_prev(), s.t());
         let (mut ga, mut gb) = (g0, g1);
         let tol = self.t_tol_rel * b.abs().max(1.0);
@@ -174,5 +222,40 @@ mod tests {
         for (f, e) in found.iter().zip(&exact) {
             assert!((f - e).abs() < 1e-9, "crossing at {f}, exact {e}");
         }
+    }
+
+    /// The same crossings found on the NDF/BDF's interpolant ([`StepView`] for [`Bdf`]):
+    /// located to 1e-7 at rtol 1e-10 (measured 1.4e-9; a multistep code's global error is a
+    /// larger multiple of the tolerance).
+    #[test]
+    fn crossings_on_the_bdf_interpolant() {
+        let rot = DampedRotation::default();
+        let p = rot.problem();
+        let cfg = Config::default().with_rtol(1e-10).with_atol(1e-12);
+        let mut r = Rodas::new(&p, cfg.clone(), 0.0, rot.initial()).unwrap();
+        r.set_stop_time(8.0).unwrap();
+        let mut ev = EventDetector::new(|y: &[f64; 2]| y[0], Direction::Rising);
+        ev.prime(&r);
+        let mut want = vec![];
+        while r.step().unwrap() == StepOutcome::Stepped {
+            want.extend(ev.check(&r).map(|c| c.t));
+        }
+        let mut b = Bdf::new(&p, cfg, 0.0, rot.initial()).unwrap();
+        let mut ev = EventDetector::new(|y: &[f64; 2]| y[0], Direction::Rising);
+        ev.prime(&b);
+        let mut found = vec![];
+        while b.t() < 8.0 {
+            b.step(8.0).unwrap();
+            found.extend(ev.check(&b).map(|c| c.t));
+        }
+        assert!(want.len() >= 2);
+        assert_eq!(found.len(), want.len(), "{found:?} vs {want:?}");
+        let worst = found
+            .iter()
+            .zip(&want)
+            .map(|(f, w)| (f - w).abs())
+            .fold(0.0, f64::max);
+        println!("BDF crossings: worst difference {worst:.2e}");
+        assert!(worst < 1e-7, "{found:?} vs {want:?}");
     }
 }

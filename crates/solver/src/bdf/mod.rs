@@ -41,6 +41,9 @@ pub struct Bdf<'a, P: Problem<N>, const N: usize> {
     coeffs: Coeffs,
     newton_tol: f64,
     t: f64,
+    /// Start of the last accepted step and the state there.
+    t_prev: f64,
+    y_prev: [f64; N],
     /// Backward differences at `t`: row `j` is `∇^j y_n` for the step `h`.
     d: [[f64; N]; ROWS],
     order: usize,
@@ -131,6 +134,8 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
             coeffs: Coeffs::new(ndf),
             newton_tol,
             t: t0,
+            t_prev: t0,
+            y_prev: y0,
             d: [[0.0; N]; ROWS],
             order: 1,
             h: 0.0,
@@ -203,6 +208,13 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
     }
     pub fn y(&self) -> &[f64; N] {
         &self.d[0]
+    }
+    /// Start of the last accepted step.
+    pub fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+    pub fn y_prev(&self) -> &[f64; N] {
+        &self.y_prev
     }
     /// The order the next step will use.
     pub fn order(&self) -> usize {

@@ -193,6 +193,8 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
     /// order among `k − 1, k, k + 1` that allows the largest next step.
     fn accept(&mut self, y: [f64; N], d: [f64; N], err: f64, safety: f64, t_stop: f64) {
         let k = self.order;
+        self.t_prev = self.t;
+        self.y_prev = self.d[0];
         let t_new = self.t + self.h;
         self.t = if t_new >= t_stop { t_stop } else { t_new };
         self.stats.n_accepted += 1;
