@@ -2,9 +2,9 @@
 //! tolerance two decades tighter, at the peer benchmark's two points (a chaotic one and the
 //! stiff m = 1e-4 one), from the perturbed fixed point after a short transient. The error is
 //! scaled per component by the largest |y_i| of the reference run, as in the benchmark.
-//! Measured (rtol 1e-10, atol 1e-12): 1.0e-9 and 4.0e-9 over 0.5 s and 0.2 s, asserted
-//! below 1e-7; the NDF takes a ninth and a twentieth of Rodas4's right-hand sides at the
-//! same rtol (asserted: fewer than a fifth).
+//! Measured (rtol 1e-10, atol 1e-12): 2.5e-9 and 5.4e-9 over 0.5 s and 0.2 s, asserted
+//! below 1e-7; the NDF takes a thirteenth and a twenty-ninth of Rodas4's right-hand sides
+//! at the same rtol (asserted: fewer than a fifth).
 
 use peel_model::{Params, TapeModel};
 use peel_solver::{Bdf, Config, Rodas, StepOutcome};

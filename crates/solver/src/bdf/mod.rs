@@ -123,10 +123,14 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
         problem.rhs_inplace(&y0, &mut f0).map_err(out)?;
         let mut jac = [[0.0; N]; N];
         problem.jacobian_inplace(&y0, &mut jac).map_err(out)?;
-        // Shampine & Reichelt's Newton tolerance, in scipy's form: a fraction of the local
-        // error allowed, not below what roundoff permits.
+        // The Newton iteration stops when its remaining error is a fixed fraction κ = 0.03 of
+        // what the error test allows (Hairer & Wanner II, Sect. IV.8, Eq. (8.10) with κ
+        // between 1e-1 and 1e-2), not below what roundoff permits. RADAU5 and scipy's BDF
+        // take min(0.03, √rtol), two to four decades stricter at rtol 1e-8 … 1e-12 in a norm
+        // already scaled by the tolerance: on the tape that cost a third right-hand side per
+        // step for no gain in accuracy (3.1 against 2.3 per step; BENCHMARKS.md, section 6).
         let r_min = rtol.iter().copied().fold(f64::INFINITY, f64::min);
-        let newton_tol = (10.0 * f64::EPSILON / r_min).max(0.03_f64.min(r_min.sqrt()));
+        let newton_tol = (10.0 * f64::EPSILON / r_min).max(0.03);
         let mut s = Bdf {
             problem,
             rtol,

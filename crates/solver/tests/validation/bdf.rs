@@ -20,7 +20,7 @@ fn bdf<P: Problem<N>, const N: usize>(
 }
 
 /// Robertson to `t = 40` (HW II Sect. IV.1; `Robertson::Y_REF_T40`) and to `1e11` (Test Set
-/// ROBER). Measured: relative error at most 2.5e-8 at `t = 40` (rtol 1e-8), 8.5 correct
+/// ROBER). Measured: relative error at most 3.0e-8 at `t = 40` (rtol 1e-8), 8.4 correct
 /// digits at `1e11` (rtol 1e-10). The linear invariant holds to roundoff: every BDF step is a linear combination of
 /// past states and `h f`, and `f` sums to zero.
 #[test]
@@ -51,8 +51,8 @@ fn robertson_matches_references() {
 }
 
 /// VDPOL, `ε = 1e-6`, over `[0, 2]` from the Test Set's `(2, 0)` against its reference.
-/// Measured: relative errors 1.9e-7 (rtol = atol = 1e-8) and 4.9e-10 (1e-11); at 1e-11
-/// 8 255 steps and 21 817 right-hand sides against Rodas4's 86 221 and 517 358 (asserted:
+/// Measured: relative errors 2.7e-7 (rtol = atol = 1e-8) and 5.0e-10 (1e-11); at 1e-11
+/// 7 993 steps and 18 009 right-hand sides against Rodas4's 86 221 and 517 358 (asserted:
 /// fewer than a tenth of Rodas4's right-hand sides, the reason the method is here).
 #[test]
 fn van_der_pol_matches_test_set_reference() {
@@ -75,8 +75,8 @@ fn van_der_pol_matches_test_set_reference() {
     }
 }
 
-/// HIRES (Test Set) with `atol = 1e-4 rtol`, `y7 + y8` conserved. Measured: 7.1 and 9.7
-/// correct digits at rtol 1e-8 and 1e-11; at 1e-11 1 967 steps and 5 511 right-hand sides
+/// HIRES (Test Set) with `atol = 1e-4 rtol`, `y7 + y8` conserved. Measured: 7.0 and 9.7
+/// correct digits at rtol 1e-8 and 1e-11; at 1e-11 1 884 steps and 4 264 right-hand sides
 /// against Rodas4's 26 472 and 158 834.
 #[test]
 fn hires_matches_test_set_reference() {
