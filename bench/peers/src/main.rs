@@ -216,6 +216,18 @@ pub struct Work {
     pub nlu: u64,
 }
 
+impl Work {
+    fn of(st: &peel_solver::Stats) -> Work {
+        Work {
+            steps: st.n_accepted,
+            attempts: st.n_steps,
+            nfev: st.n_rhs,
+            njev: st.n_jac,
+            nlu: st.n_lu,
+        }
+    }
+}
+
 fn run(init: &Init, tool: &str, name: &str, rtol: f64, span: f64) -> serde_json::Value {
     let p = point(init, name);
     let t1 = p.t0 + span;
@@ -227,17 +239,7 @@ fn run(init: &Init, tool: &str, name: &str, rtol: f64, span: f64) -> serde_json:
             timed(|| {
                 let mut s = Rodas::new(&model, cfg.clone(), p.t0, p.y0).unwrap();
                 let y = s.integrate_to(t1).unwrap();
-                let st = s.stats();
-                (
-                    y.to_vec(),
-                    Work {
-                        steps: st.n_accepted,
-                        attempts: st.n_steps,
-                        nfev: st.n_rhs,
-                        njev: st.n_jac,
-                        nlu: st.n_lu,
-                    },
-                )
+                (y.to_vec(), Work::of(s.stats()))
             })
         }
         "peel-bdf" => {
@@ -246,17 +248,7 @@ fn run(init: &Init, tool: &str, name: &str, rtol: f64, span: f64) -> serde_json:
             timed(|| {
                 let mut s = Bdf::new(&model, cfg.clone(), p.t0, p.y0).unwrap();
                 let y = s.integrate_to(t1).unwrap();
-                let st = s.stats();
-                (
-                    y.to_vec(),
-                    Work {
-                        steps: st.n_accepted,
-                        attempts: st.n_steps,
-                        nfev: st.n_rhs,
-                        njev: st.n_jac,
-                        nlu: st.n_lu,
-                    },
-                )
+                (y.to_vec(), Work::of(s.stats()))
             })
         }
         "diffsol-bdf-peelrhs" => {

@@ -142,6 +142,35 @@ impl Default for Config {
 }
 
 impl Config {
+    /// Everything an integrator checks before its first step: the settings, the
+    /// per-component tolerances (rtol > 0), a finite start. Returns `(rtol, atol)`.
+    pub(crate) fn checked_start<const N: usize>(
+        &self,
+        t0: f64,
+        y0: &[f64; N],
+    ) -> Result<([f64; N], [f64; N]), SolverError> {
+        self.validate()?;
+        let rtol = self.rtol.resolve::<N>("rtol")?;
+        let atol = self.atol.resolve::<N>("atol")?;
+        if rtol.iter().any(|&r| r <= 0.0) {
+            return Err(SolverError::InvalidConfig {
+                field: "rtol",
+                reason: "every component must be > 0".into(),
+            });
+        }
+        if !t0.is_finite() {
+            return Err(SolverError::InvalidTime {
+                reason: format!("t0 = {t0} is not finite"),
+            });
+        }
+        if let Some((index, &value)) = y0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SolverError::InvalidInitialState { index, value });
+        }
+        Ok((rtol, atol))
+    }
+}
+
+impl Config {
     pub fn with_method(mut self, method: Method) -> Self {
         self.method = method;
         self

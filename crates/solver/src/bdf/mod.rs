@@ -92,28 +92,12 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
         y0: [f64; N],
         ndf: bool,
     ) -> Result<Self, SolverError> {
-        cfg.validate()?;
-        let rtol = cfg.rtol.resolve::<N>("rtol")?;
-        let atol = cfg.atol.resolve::<N>("atol")?;
-        if rtol.iter().any(|&r| r <= 0.0) {
-            return Err(SolverError::InvalidConfig {
-                field: "rtol",
-                reason: "every component must be > 0".into(),
-            });
-        }
+        let (rtol, atol) = cfg.checked_start(t0, &y0)?;
         if problem.mass_matrix().is_some() {
             return Err(SolverError::InvalidConfig {
                 field: "mass_matrix",
                 reason: "the BDF integrator handles y' = f(y) only".into(),
             });
-        }
-        if !t0.is_finite() {
-            return Err(SolverError::InvalidTime {
-                reason: format!("t0 = {t0} is not finite"),
-            });
-        }
-        if let Some((index, &value)) = y0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(SolverError::InvalidInitialState { index, value });
         }
         let out = |_: OutOfDomain| SolverError::OutOfDomain {
             t: t0,

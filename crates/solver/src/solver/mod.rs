@@ -58,23 +58,7 @@ pub struct Rodas<'a, P: Problem<N>, const N: usize> {
 impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
     /// Set up the integration of `problem` from `(t0, y0)`.
     pub fn new(problem: &'a P, cfg: Config, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
-        cfg.validate()?;
-        let rtol = cfg.rtol.resolve::<N>("rtol")?;
-        let atol = cfg.atol.resolve::<N>("atol")?;
-        if rtol.iter().any(|&r| r <= 0.0) {
-            return Err(SolverError::InvalidConfig {
-                field: "rtol",
-                reason: "every component must be > 0".into(),
-            });
-        }
-        if !t0.is_finite() {
-            return Err(SolverError::InvalidTime {
-                reason: format!("t0 = {t0} is not finite"),
-            });
-        }
-        if let Some((index, &value)) = y0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(SolverError::InvalidInitialState { index, value });
-        }
+        let (rtol, atol) = cfg.checked_start(t0, &y0)?;
         let mut fy = [0.0; N];
         problem
             .rhs_inplace(&y0, &mut fy)
