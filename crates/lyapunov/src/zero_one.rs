@@ -47,7 +47,9 @@ pub struct ZeroOne {
     pub n_c: usize,
     /// The smallest lag `P ≤ N/2` at which the series' last half repeats itself within the
     /// tolerance, if any ([`repeat_period`]): the series is periodic, whatever `K` says.
-    #[serde(default)]
+    /// Absent when there is none, so records written before the search existed read back
+    /// and flatten as they were.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub period: Option<usize>,
 }
 
