@@ -1,6 +1,6 @@
 //! One accepted NDF/BDF step: prediction, simplified Newton, error test, then the choice of
-//! the next order and step size (Shampine & Reichelt 1997, Sect. 2; the constants are
-//! those of ode15s and scipy's BDF).
+//! the next order and step size (Shampine & Reichelt 1997, Sect. 2; the step-size constants
+//! are scipy's BDF's, the Newton tolerance is set in `mod.rs`).
 
 use super::differences::change_step;
 use super::{Bdf, MAX_ORDER};
@@ -54,7 +54,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
             }
             match self.newton(&pred, &psi) {
                 Newton::Converged { iters, y, d } => {
-                    let err = self.error_norm(&d, &y);
+                    let err = self.error_norm(self.order, &d, &y);
                     let safety =
                         0.9 * (2 * NEWTON_MAXITER + 1) as f64 / (2 * NEWTON_MAXITER + iters) as f64;
                     if err > 1.0 || err.is_nan() {
@@ -180,8 +180,10 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         Newton::Failed
     }
 
-    fn error_norm(&self, d: &[f64; N], y: &[f64; N]) -> f64 {
-        let e = self.coeffs.error_const[self.order];
+    /// The local error estimate of order `order` from the difference `d`, in the norm of the
+    /// error test at `y`.
+    fn error_norm(&self, order: usize, d: &[f64; N], y: &[f64; N]) -> f64 {
+        let e = self.coeffs.error_const[order];
         let mut v = [0.0; N];
         for i in 0..N {
             v[i] = e * d[i];
@@ -214,21 +216,13 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         if self.n_equal < k + 1 {
             return;
         }
-        let norm_of = |row: usize, order: usize, s: &Self| {
-            let e = s.coeffs.error_const[order];
-            let mut v = [0.0; N];
-            for i in 0..N {
-                v[i] = e * s.d[row][i];
-            }
-            s.norm(&v, &y)
-        };
         let err_m = if k > 1 {
-            norm_of(k, k - 1, self)
+            self.error_norm(k - 1, &self.d[k], &y)
         } else {
             f64::INFINITY
         };
         let err_p = if k < MAX_ORDER {
-            norm_of(k + 2, k + 1, self)
+            self.error_norm(k + 1, &self.d[k + 2], &y)
         } else {
             f64::INFINITY
         };
