@@ -1,8 +1,9 @@
 //! A variable-order, quasi-constant-step NDF/BDF integrator (orders 1–5) with Jacobian
 //! reuse: the form of Shampine & Reichelt, "The MATLAB ODE suite", SIAM J. Sci. Comput. 18
-//! (1997) 1, Sect. 2 (ode15s), the family LSODE and diffsol's BDF belong to. For the state
-//! alone (no tangents, no events, `M = I`): it exists to measure whether a multistep method
-//! beats the Rosenbrock methods on the tape at tight tolerances (BENCHMARKS.md).
+//! (1997) 1, Sect. 2 (ode15s), the family LSODE and diffsol's BDF belong to, for `M = I`.
+//! It exists to measure whether a multistep method
+//! beats the Rosenbrock methods on the tape at tight tolerances (BENCHMARKS.md), and for
+//! the leading exponents with tangent columns.
 //!
 //! With `∇` the backward difference, `y⁽⁰⁾ = Σ_{j≤k} ∇^j y_n` the prediction and
 //! `γ_k = Σ_{j≤k} 1/j`, a step of order `k` solves (Eq. 2.4 there, `κ_k` the NDF constant)
@@ -13,18 +14,26 @@
 //! ```
 //!
 //! by a simplified Newton iteration with `I − h/((1 − κ_k) γ_k) J`, `J` kept from step to
-//! step and refreshed only when the iteration fails to converge (the LU is refactored after
+//! step and refreshed only when the iteration fails to converge (with tangents: at every
+//! step, the tangents' own Jacobian; the LU is refactored after
 //! a change of step size or order). The local error is `(κ_k γ_k + 1/(k+1)) d`; after an
 //! accepted step the orders `k − 1`, `k`, `k + 1` are compared through `∇^k y_{n+1}` and
 //! `∇^{k+2} y_{n+1}` and the one allowing the largest step is taken. A change of step size
 //! rescales the difference array by `(R U)ᵀ` (Eqs. 2.8–2.9; `differences.rs`).
+//!
+//! Tangent columns `Y' = J Y` can ride along (`tangents.rs`): the same formula, solved
+//! exactly after the state's corrector with the Jacobian at the new state, in the error test
+//! when [`Config::tangent_error_control`] is on, and re-orthonormalised through
+//! [`Bdf::transform_tangents`], which carries the columns' history with them.
 
 mod differences;
 mod step;
+mod tangents;
 
 use crate::linalg::Lu;
 use crate::{Config, OutOfDomain, Problem, SolverError, Stats};
 use differences::Coeffs;
+use tangents::Tangents;
 
 /// The highest order.
 pub(crate) const MAX_ORDER: usize = 5;
@@ -55,6 +64,10 @@ pub struct Bdf<'a, P: Problem<N>, const N: usize> {
     lu: Lu<N>,
     lu_current: bool,
     stats: Stats,
+    /// Steps end on this time at the latest ([`Bdf::set_stop_time`]).
+    stop: f64,
+    /// Tangent columns, when attached (`tangents.rs`).
+    tan: Option<Box<Tangents<N>>>,
 }
 
 impl<P: Problem<N>, const N: usize> std::fmt::Debug for Bdf<'_, P, N> {
@@ -137,6 +150,8 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
                 ..Stats::default()
             },
             cfg,
+            stop: f64::INFINITY,
+            tan: None,
         };
         s.h = match s.cfg.h0 {
             Some(h) => h,
@@ -214,6 +229,37 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
     }
     pub fn stats(&self) -> &Stats {
         &self.stats
+    }
+
+    /// Do not step past `t_stop` in [`Bdf::advance`]; the step that reaches it lands on it.
+    pub fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SolverError> {
+        if !(t_stop.is_finite() && t_stop >= self.t) {
+            return Err(SolverError::InvalidTime {
+                reason: format!("stop time {t_stop} is not after t = {}", self.t),
+            });
+        }
+        self.stop = t_stop;
+        Ok(())
+    }
+
+    /// One accepted step towards the stop time ([`Bdf::set_stop_time`]), as
+    /// [`crate::Rodas::step`] does.
+    pub fn advance(&mut self) -> Result<crate::StepOutcome, SolverError> {
+        if self.t < self.stop {
+            self.step(self.stop)?;
+        }
+        Ok(if self.t >= self.stop {
+            crate::StepOutcome::ReachedStop
+        } else {
+            crate::StepOutcome::Stepped
+        })
+    }
+
+    pub fn config(&self) -> &Config {
+        &self.cfg
+    }
+    pub fn problem(&self) -> &'a P {
+        self.problem
     }
 
     /// Integrate to exactly `t_end` and return the state there.

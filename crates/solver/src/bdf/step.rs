@@ -54,7 +54,18 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
             }
             match self.newton(&pred, &psi) {
                 Newton::Converged { iters, y, d } => {
-                    let err = self.error_norm(self.order, &d, &y);
+                    let mut err = self.error_norm(self.order, &d, &y);
+                    match self.tangent_corrector(&y) {
+                        Ok(e) if self.cfg.tangent_error_control => err = err.max(e),
+                        Ok(_) => {}
+                        Err(SolverError::OutOfDomain { .. }) => {
+                            self.stats.n_domain_rejections += 1;
+                            self.stats.n_rejected += 1;
+                            self.rescale(0.5);
+                            continue;
+                        }
+                        Err(e) => return Err(e),
+                    }
                     let safety =
                         0.9 * (2 * NEWTON_MAXITER + 1) as f64 / (2 * NEWTON_MAXITER + iters) as f64;
                     if err > 1.0 || err.is_nan() {
@@ -104,7 +115,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
     }
 
     /// LU of `I − (h/α_k) J`.
-    fn factor(&mut self) -> Result<(), SolverError> {
+    pub(super) fn factor(&mut self) -> Result<(), SolverError> {
         let c = self.h / self.coeffs.alpha[self.order];
         let mut a = [[0.0; N]; N];
         for i in 0..N {
@@ -213,16 +224,19 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         // The corrector's solution, not the sum of differences, is the state (they agree
         // to roundoff; this keeps the stored state the one the error test judged).
         self.d[0] = y;
+        self.accept_tangents();
         if self.n_equal < k + 1 {
             return;
         }
         let err_m = if k > 1 {
             self.error_norm(k - 1, &self.d[k], &y)
+                .max(self.tangent_order_error(k - 1, k))
         } else {
             f64::INFINITY
         };
         let err_p = if k < MAX_ORDER {
             self.error_norm(k + 1, &self.d[k + 2], &y)
+                .max(self.tangent_order_error(k + 1, k + 2))
         } else {
             f64::INFINITY
         };
@@ -243,6 +257,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
     /// Multiply the step size by `rho`, rescaling the differences; the LU goes stale.
     pub(super) fn rescale(&mut self, rho: f64) {
         change_step(&mut self.d, self.order, rho);
+        self.rescale_tangents(rho);
         self.h *= rho;
         self.n_equal = 0;
         self.lu_current = false;

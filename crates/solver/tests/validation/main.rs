@@ -15,6 +15,7 @@
 //! step-size controller used to judge the step counts.
 
 mod bdf;
+mod bdf_tangents;
 mod common;
 mod dense_output;
 mod linear;
