@@ -55,6 +55,7 @@ pub mod problems;
 mod solver;
 mod stats;
 mod tableau;
+pub mod tangent_flow;
 
 pub use bdf::Bdf;
 pub use config::{Config, Controller, Tol};
@@ -63,3 +64,4 @@ pub use problem::{JacobianDerivative, OutOfDomain, Problem};
 pub use solver::{Rodas, StepOutcome};
 pub use stats::Stats;
 pub use tableau::Method;
+pub use tangent_flow::TangentFlow;

@@ -2,14 +2,15 @@
 //! `System` and counts in `AtomicUsize`s; the workspace forbids `unsafe_code`, so no own
 //! `unsafe impl GlobalAlloc` is possible) is read around thousands of steps of the tape model,
 //! state only, with four tangent columns attached, and with an event detector watching; and
-//! `Bdf::step()` on the state.
+//! `Bdf::step()` on the state and with one or four tangent columns re-orthonormalised after
+//! every step.
 //!
 //! Everything runs in one `#[test]`: the counters are global, and a second test thread (or
 //! libtest's main thread reporting a finished test) would allocate inside the measured loop.
 
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Bdf, Config, Method, Problem, Rodas, StepOutcome};
+use peel_solver::{Bdf, Config, Method, Problem, Rodas, StepOutcome, TangentFlow};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 use std::alloc::System;
 use std::hint::black_box;
@@ -99,6 +100,58 @@ fn bdf_steps_do_not_allocate() {
             ),
             (0, 0, 0),
             "BDF at ({i}, {m}, {v}): {STEPS} steps touched the heap: {change:?}"
+        );
+        bdf_tangent_steps_do_not_allocate(&p, (i, m, v));
+    }
+}
+
+/// Modified Gram–Schmidt, enough of a QR kernel for the allocation count.
+fn gram_schmidt(cols: &mut [[f64; 4]], r: &mut [f64]) {
+    for j in 0..cols.len() {
+        for i in 0..j {
+            let d: f64 = (0..4).map(|n| cols[i][n] * cols[j][n]).sum();
+            for n in 0..4 {
+                cols[j][n] -= d * cols[i][n];
+            }
+        }
+        let norm = cols[j].iter().map(|x| x * x).sum::<f64>().sqrt();
+        r[j] = norm;
+        cols[j].iter_mut().for_each(|x| *x /= norm);
+    }
+}
+
+/// The NDF with one and four tangent columns, re-orthonormalised after every step through
+/// `TangentFlow::reorthonormalize` (the recombination of the columns' history), as a
+/// Lyapunov run does with `tau = 0`.
+fn bdf_tangent_steps_do_not_allocate(p: &TapeModel, (i, m, v): (f64, f64, f64)) {
+    for k in [1usize, 4] {
+        let mut s = Bdf::new(p, config(Method::Rodas4), 0.0, start(p)).unwrap();
+        s.integrate_to(1.0).unwrap();
+        let mut cols = [[0.0; 4]; 4];
+        for (c, col) in cols.iter_mut().enumerate() {
+            col[c] = 1.0;
+        }
+        s.set_tangents(&cols[..k]).unwrap();
+        s.integrate_to(1.1).unwrap();
+        s.set_stop_time(1e9).unwrap();
+        let before = s.stats().n_accepted;
+        let mut r = [0.0; 4];
+        let region = Region::new(GLOBAL);
+        for _ in 0..STEPS {
+            assert_eq!(s.advance().unwrap(), StepOutcome::Stepped);
+            TangentFlow::reorthonormalize(&mut s, gram_schmidt, &mut r[..k]);
+            black_box(&r);
+        }
+        let change = region.change();
+        assert_eq!(s.stats().n_accepted - before, u64::from(STEPS));
+        assert_eq!(
+            (
+                change.allocations,
+                change.reallocations,
+                change.deallocations
+            ),
+            (0, 0, 0),
+            "BDF, k = {k} tangents at ({i}, {m}, {v}): {STEPS} steps touched the heap: {change:?}"
         );
     }
 }

@@ -1,0 +1,143 @@
+//! [`TangentFlow`]: what a Lyapunov estimator needs of an integrator that carries tangent
+//! columns with the state, so that the QR bookkeeping (`peel_lyapunov::Tracker`) is written
+//! once for the one-step Rosenbrock methods and the multistep NDF.
+//!
+//! The two differ in one respect. A one-step method may restart from any columns at a step
+//! boundary, so the estimator may overwrite them ([`TangentFlow::tangents_mut`]: the flow
+//! column of the exact-zero mode is put there). A multistep method carries the columns'
+//! history; it accepts only a linear recombination `Y → Y T`, which it applies to the history
+//! as well ([`TangentFlow::reorthonormalize`]).
+
+use crate::events::StepView;
+use crate::{Bdf, Config, JacobianDerivative, Problem, Rodas, SolverError, Stats, StepOutcome};
+
+/// A QR kernel: factor the columns in place into `Q` (the columns on return) and `|R_jj|`.
+pub type QrKernel<const N: usize> = fn(&mut [[f64; N]], &mut [f64]);
+
+/// An integrator of the state and `k` tangent columns (module docs).
+pub trait TangentFlow<const N: usize>: StepView<N> {
+    type Problem: Problem<N>;
+    fn problem(&self) -> &Self::Problem;
+    /// Attach the columns at the current state.
+    fn set_tangents(&mut self, cols: &[[f64; N]]) -> Result<(), SolverError>;
+    fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SolverError>;
+    /// One accepted step, not past the stop time.
+    fn advance(&mut self) -> Result<StepOutcome, SolverError>;
+    /// `f(y)` at the current state.
+    fn flow(&self) -> Result<[f64; N], SolverError>;
+    fn tangents(&self) -> &[[f64; N]];
+    /// The columns for overwriting, where the method allows it (one-step methods only).
+    fn tangents_mut(&mut self) -> Option<&mut [[f64; N]]>;
+    /// Replace the columns by `Q` of their QR factorisation `Y = Q R` (by `qr`), with
+    /// `r[j] = |R_jj|`.
+    fn reorthonormalize(&mut self, qr: QrKernel<N>, r: &mut [f64]);
+    fn stats(&self) -> &Stats;
+    fn config(&self) -> &Config;
+}
+
+impl<P: JacobianDerivative<N>, const N: usize> TangentFlow<N> for Rodas<'_, P, N> {
+    type Problem = P;
+    fn problem(&self) -> &P {
+        Rodas::problem(self)
+    }
+    fn set_tangents(&mut self, cols: &[[f64; N]]) -> Result<(), SolverError> {
+        Rodas::set_tangents(self, cols)
+    }
+    fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SolverError> {
+        Rodas::set_stop_time(self, t_stop)
+    }
+    fn advance(&mut self) -> Result<StepOutcome, SolverError> {
+        Rodas::step(self)
+    }
+    fn flow(&self) -> Result<[f64; N], SolverError> {
+        Ok(*Rodas::dy(self))
+    }
+    fn tangents(&self) -> &[[f64; N]] {
+        Rodas::tangents(self)
+    }
+    fn tangents_mut(&mut self) -> Option<&mut [[f64; N]]> {
+        Some(Rodas::tangents_mut(self))
+    }
+    fn reorthonormalize(&mut self, qr: QrKernel<N>, r: &mut [f64]) {
+        qr(Rodas::tangents_mut(self), r)
+    }
+    fn stats(&self) -> &Stats {
+        Rodas::stats(self)
+    }
+    fn config(&self) -> &Config {
+        Rodas::config(self)
+    }
+}
+
+impl<P: Problem<N>, const N: usize> TangentFlow<N> for Bdf<'_, P, N> {
+    type Problem = P;
+    fn problem(&self) -> &P {
+        Bdf::problem(self)
+    }
+    fn set_tangents(&mut self, cols: &[[f64; N]]) -> Result<(), SolverError> {
+        Bdf::set_tangents(self, cols)
+    }
+    fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SolverError> {
+        Bdf::set_stop_time(self, t_stop)
+    }
+    fn advance(&mut self) -> Result<StepOutcome, SolverError> {
+        Bdf::advance(self)
+    }
+    fn flow(&self) -> Result<[f64; N], SolverError> {
+        let mut f = [0.0; N];
+        let y = *Bdf::y(self);
+        Bdf::problem(self)
+            .rhs_inplace(&y, &mut f)
+            .map_err(|_| SolverError::OutOfDomain {
+                t: Bdf::t(self),
+                y: y.to_vec(),
+            })?;
+        Ok(f)
+    }
+    fn tangents(&self) -> &[[f64; N]] {
+        Bdf::tangents(self)
+    }
+    fn tangents_mut(&mut self) -> Option<&mut [[f64; N]]> {
+        None
+    }
+    /// `Y = Q R` gives `T = R⁻¹ = (Qᵀ Y)⁻¹`, upper triangular: applied to the whole history.
+    fn reorthonormalize(&mut self, qr: QrKernel<N>, r: &mut [f64]) {
+        let k = Bdf::tangents(self).len();
+        let mut cols = [[0.0; N]; N];
+        cols[..k].copy_from_slice(Bdf::tangents(self));
+        let old = cols;
+        qr(&mut cols[..k], r);
+        let t = inverse_of_qt_y(&cols[..k], &old[..k]);
+        Bdf::transform_tangents(self, &t, Some(&cols[..k]));
+    }
+    fn stats(&self) -> &Stats {
+        Bdf::stats(self)
+    }
+    fn config(&self) -> &Config {
+        Bdf::config(self)
+    }
+}
+
+/// `(Qᵀ Y)⁻¹` for orthonormal `q` and `y = Q R`: `R` recomputed with its signs, then inverted
+/// by back substitution (upper triangular, `k × k` in the top-left of an `N × N` array).
+fn inverse_of_qt_y<const N: usize>(q: &[[f64; N]], y: &[[f64; N]]) -> [[f64; N]; N] {
+    let k = q.len();
+    let mut r = [[0.0; N]; N];
+    for i in 0..k {
+        for j in i..k {
+            r[i][j] = (0..N).map(|n| q[i][n] * y[j][n]).sum();
+        }
+    }
+    // Solve R T = I column by column.
+    let mut t = [[0.0; N]; N];
+    for c in 0..k {
+        for i in (0..=c).rev() {
+            let mut s = if i == c { 1.0 } else { 0.0 };
+            for j in i + 1..=c {
+                s -= r[i][j] * t[j][c];
+            }
+            t[i][c] = s / r[i][i];
+        }
+    }
+    t
+}
