@@ -3,10 +3,11 @@
 //! once for the one-step Rosenbrock methods and the multistep NDF.
 //!
 //! The two differ in one respect. A one-step method may restart from any columns at a step
-//! boundary, so the estimator may overwrite them ([`TangentFlow::tangents_mut`]: the flow
-//! column of the exact-zero mode is put there). A multistep method carries the columns'
-//! history; it accepts only a linear recombination `Y → Y T`, which it applies to the history
-//! as well ([`TangentFlow::reorthonormalize`]).
+//! boundary, so the estimator could overwrite them at will. A multistep method carries the
+//! columns' history, so the trait offers only what keeps a history consistent: a linear
+//! recombination `Y → Y T` applied to the history as well ([`TangentFlow::reorthonormalize`],
+//! [`TangentFlow::negate_tangent`]), and the flow direction put into column 0 with its own
+//! history ([`TangentFlow::set_flow_column`]: `f(y(t))` solves the variational equation).
 
 use crate::events::StepView;
 use crate::{Bdf, Config, JacobianDerivative, Problem, Rodas, SolverError, Stats, StepOutcome};
@@ -26,8 +27,11 @@ pub trait TangentFlow<const N: usize>: StepView<N> {
     /// `f(y)` at the current state.
     fn flow(&self) -> Result<[f64; N], SolverError>;
     fn tangents(&self) -> &[[f64; N]];
-    /// The columns for overwriting, where the method allows it (one-step methods only).
-    fn tangents_mut(&mut self) -> Option<&mut [[f64; N]]>;
+    /// Column 0 becomes `f` (its value [`TangentFlow::flow`], and for a multistep method
+    /// `f`'s history along the trajectory).
+    fn set_flow_column(&mut self) -> Result<(), SolverError>;
+    /// Column `c` times −1.
+    fn negate_tangent(&mut self, c: usize);
     /// Replace the columns by `Q` of their QR factorisation `Y = Q R` (by `qr`), with
     /// `r[j] = |R_jj|`.
     fn reorthonormalize(&mut self, qr: QrKernel<N>, r: &mut [f64]);
@@ -55,8 +59,15 @@ impl<P: JacobianDerivative<N>, const N: usize> TangentFlow<N> for Rodas<'_, P, N
     fn tangents(&self) -> &[[f64; N]] {
         Rodas::tangents(self)
     }
-    fn tangents_mut(&mut self) -> Option<&mut [[f64; N]]> {
-        Some(Rodas::tangents_mut(self))
+    fn set_flow_column(&mut self) -> Result<(), SolverError> {
+        let f = *Rodas::dy(self);
+        Rodas::tangents_mut(self)[0] = f;
+        Ok(())
+    }
+    fn negate_tangent(&mut self, c: usize) {
+        Rodas::tangents_mut(self)[c]
+            .iter_mut()
+            .for_each(|x| *x = -*x);
     }
     fn reorthonormalize(&mut self, qr: QrKernel<N>, r: &mut [f64]) {
         qr(Rodas::tangents_mut(self), r)
@@ -83,7 +94,13 @@ impl<P: Problem<N>, const N: usize> TangentFlow<N> for Bdf<'_, P, N> {
     fn advance(&mut self) -> Result<StepOutcome, SolverError> {
         Bdf::advance(self)
     }
+    /// With tangents, `f` as the formula implies it at the current step (the derivative of
+    /// the discrete trajectory, the value whose history [`TangentFlow::set_flow_column`]
+    /// puts in); without, a right-hand side.
     fn flow(&self) -> Result<[f64; N], SolverError> {
+        if let Some(f) = Bdf::implied_flow(self) {
+            return Ok(f);
+        }
         let mut f = [0.0; N];
         let y = *Bdf::y(self);
         Bdf::problem(self)
@@ -97,8 +114,11 @@ impl<P: Problem<N>, const N: usize> TangentFlow<N> for Bdf<'_, P, N> {
     fn tangents(&self) -> &[[f64; N]] {
         Bdf::tangents(self)
     }
-    fn tangents_mut(&mut self) -> Option<&mut [[f64; N]]> {
-        None
+    fn set_flow_column(&mut self) -> Result<(), SolverError> {
+        Bdf::set_flow_column(self)
+    }
+    fn negate_tangent(&mut self, c: usize) {
+        Bdf::negate_tangent(self, c)
     }
     /// `Y = Q R` gives `T = R⁻¹ = (Qᵀ Y)⁻¹`, upper triangular: applied to the whole history.
     fn reorthonormalize(&mut self, qr: QrKernel<N>, r: &mut [f64]) {

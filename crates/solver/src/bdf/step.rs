@@ -75,7 +75,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
                         self.rescale(f);
                         continue;
                     }
-                    self.accept(y, d, err, safety, t_stop);
+                    self.accept(y, d, &psi, err, safety, t_stop);
                     return Ok(());
                 }
                 outcome => {
@@ -204,7 +204,15 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
 
     /// Take the step: update the differences, then after `k + 1` equal steps choose the
     /// order among `k − 1, k, k + 1` that allows the largest next step.
-    fn accept(&mut self, y: [f64; N], d: [f64; N], err: f64, safety: f64, t_stop: f64) {
+    fn accept(
+        &mut self,
+        y: [f64; N],
+        d: [f64; N],
+        psi: &[f64; N],
+        err: f64,
+        safety: f64,
+        t_stop: f64,
+    ) {
         let k = self.order;
         self.t_prev = self.t;
         self.y_prev = self.d[0];
@@ -224,7 +232,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         // The corrector's solution, not the sum of differences, is the state (they agree
         // to roundoff; this keeps the stored state the one the error test judged).
         self.d[0] = y;
-        self.accept_tangents();
+        self.accept_tangents(psi, &d);
         if self.n_equal < k + 1 {
             return;
         }

@@ -29,6 +29,10 @@ pub(super) struct Tangents<const N: usize> {
     pub d: [[[f64; N]; N]; ROWS],
     /// The corrector's `d_Y` of the attempt being judged, per column.
     pub corr: [[f64; N]; N],
+    /// The backward differences of `f` along the computed trajectory (row 0: `f(y_n)` as the
+    /// formula implies it, see `accept_tangents`): the history of the flow direction, which
+    /// solves the variational equation, for [`Bdf::set_flow_column`].
+    pub flow: [[f64; N]; ROWS],
 }
 
 impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
@@ -66,7 +70,13 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
             k: cols.len(),
             d: [[[0.0; N]; N]; ROWS],
             corr: [[0.0; N]; N],
+            flow: [[0.0; N]; ROWS],
         });
+        t.flow[0] = f;
+        let jf = mat_vec(&jac, &f);
+        for i in 0..N {
+            t.flow[1][i] = self.h * jf[i];
+        }
         for (c, col) in cols.iter().enumerate() {
             t.d[0][c] = *col;
             let jy = mat_vec(&jac, col);
@@ -87,16 +97,17 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
     }
 
     /// Replace the columns by `Y T`: column `c` becomes `Σ_j T[j][c] Y_j`, and so does every
-    /// backward difference (module docs). `q`, when given, is `Y T` as the caller computed it
+    /// backward difference (module docs), including the two rows above the order that the
+    /// next order choice reads. `q`, when given, is `Y T` as the caller computed it
     /// (e.g. QR's `Q`) and is stored as the new columns themselves, so that they are
     /// orthonormal to roundoff rather than to the accuracy of `T`.
     pub fn transform_tangents(&mut self, t: &[[f64; N]; N], q: Option<&[[f64; N]]>) {
-        let order = self.order;
+        let rows = (self.order + 3).min(ROWS);
         let Some(tan) = self.tan.as_deref_mut() else {
             return;
         };
         let k = tan.k;
-        for row in tan.d.iter_mut().take(order + 1) {
+        for row in tan.d.iter_mut().take(rows) {
             let old = *row;
             for c in 0..k {
                 let mut v = [0.0; N];
@@ -113,6 +124,38 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         }
         if let Some(q) = q {
             tan.d[0][..k].copy_from_slice(&q[..k]);
+        }
+    }
+
+    /// Put the flow direction `f` into column 0, with its history (the exact zero of a
+    /// Lyapunov run: `f(y(t))` solves the variational equation, so its differences are a
+    /// column's history like any other).
+    pub fn set_flow_column(&mut self) -> Result<(), SolverError> {
+        let tan = self
+            .tan
+            .as_deref_mut()
+            .ok_or(SolverError::TooManyTangents {
+                requested: 0,
+                dim: N,
+            })?;
+        for (row, f) in tan.d.iter_mut().zip(&tan.flow) {
+            row[0] = *f;
+        }
+        Ok(())
+    }
+
+    /// `f` at the current step as the formula implies it (row 0 of the flow history), or
+    /// `None` without tangents.
+    pub fn implied_flow(&self) -> Option<[f64; N]> {
+        self.tan.as_deref().map(|t| t.flow[0])
+    }
+
+    /// Column `c` times −1, with its history.
+    pub fn negate_tangent(&mut self, c: usize) {
+        if let Some(tan) = self.tan.as_deref_mut() {
+            for row in tan.d.iter_mut() {
+                row[c].iter_mut().for_each(|x| *x = -*x);
+            }
         }
     }
 
@@ -189,12 +232,31 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         (s / (tan.k * N) as f64).sqrt()
     }
 
-    /// The accepted step's update of the tangents' differences (as the state's in `accept`).
-    pub(super) fn accept_tangents(&mut self) {
+    /// The accepted step's update of the tangents' differences (as the state's in `accept`),
+    /// and of `f`'s: the converged corrector satisfies `(h/α_k) f(y_{n+1}) = ψ + d`, so the
+    /// new `f` is `(ψ + d) α_k / h` with no further right-hand side (for the BDFs, the
+    /// derivative at `t_{n+1}` of the polynomial through the last `k + 1` states).
+    pub(super) fn accept_tangents(&mut self, psi: &[f64; N], d_state: &[f64; N]) {
         let k = self.order;
+        let c = self.h / self.coeffs.alpha[k];
         let Some(tan) = self.tan.as_deref_mut() else {
             return;
         };
+        let mut df = [0.0; N];
+        for i in 0..N {
+            let pred: f64 = tan.flow.iter().take(k + 1).map(|r| r[i]).sum();
+            df[i] = (psi[i] + d_state[i]) / c - pred;
+        }
+        let fl = &mut tan.flow;
+        for i in 0..N {
+            fl[k + 2][i] = df[i] - fl[k + 1][i];
+            fl[k + 1][i] = df[i];
+        }
+        for j in (0..=k).rev() {
+            for i in 0..N {
+                fl[j][i] += fl[j + 1][i];
+            }
+        }
         let d = &mut tan.d;
         for c in 0..tan.k {
             let corr = tan.corr[c];
@@ -214,6 +276,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
     pub(super) fn rescale_tangents(&mut self, rho: f64) {
         let order = self.order;
         if let Some(tan) = self.tan.as_deref_mut() {
+            change_step(&mut tan.flow, order, rho);
             for c in 0..tan.k {
                 let mut col = [[0.0; N]; ROWS];
                 for (j, row) in tan.d.iter().enumerate() {
