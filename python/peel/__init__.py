@@ -115,6 +115,7 @@ def lyapunov(
     growth_cap: Optional[float] = 0.5,
     measured_zero: bool = False,
     last_from_trace: bool = False,
+    integrator: str = "rosenbrock",
     perturb: float = 0.01,
     history: bool = False,
     history_dt: float = 1.0,
@@ -130,14 +131,16 @@ def lyapunov(
     also ``history``, a DataFrame of the running estimates every ``history_dt`` s
     (``t, lambda1, ...``). ``growth_cap`` is the CLI's ``--growth-cap`` (None:
     ``--no-growth-cap``); ``last_from_trace=True`` with ``k=4`` is ``--last-from-trace``
-    (λ4 from the trace of J, ``from_trace`` its index)."""
+    (λ4 from the trace of J, ``from_trace`` its index); ``integrator="ndf"`` is
+    ``--integrator ndf`` (the variable-order NDF)."""
     out: Dict[str, Any] = json.loads(
         _native.lyapunov(
             float(inertia), float(mass), float(velocity), float(t_end), float(transient),
             float(tangent_transient), int(k), float(tau), int(blocks), float(rtol),
             float(atol), str(method), float(tangent_tol), bool(tangent_control),
             None if growth_cap is None else float(growth_cap), bool(measured_zero),
-            bool(last_from_trace), float(perturb), float(history_dt) if history else None,
+            bool(last_from_trace), str(integrator), float(perturb),
+            float(history_dt) if history else None,
             float(stiffness), float(radius), float(distance),
         )
     )

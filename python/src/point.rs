@@ -8,7 +8,8 @@ use std::time::Instant;
 
 use clap::CommandFactory;
 use peel::cli::{
-    classifier_settings, ConstArgs, Format, LyapunovArgs, PointArgs, SimulateArgs, TolArgs,
+    classifier_settings, ConstArgs, Format, IntegratorArg, LyapunovArgs, PointArgs, SimulateArgs,
+    TolArgs,
 };
 use peel_lyapunov::{spectrum, LyapunovError};
 use peel_model::dae_study::sample_run;
@@ -140,7 +141,7 @@ pub fn stability(
 
 /// `peel lyapunov --json`, with the running estimates under `history` when asked for.
 #[pyfunction]
-#[pyo3(signature = (inertia, mass, velocity, t_end, transient, tangent_transient, k, tau, blocks, rtol, atol, method, tangent_tol, tangent_control, growth_cap, measured_zero, last_from_trace, perturb, history_dt, stiffness, radius, distance))]
+#[pyo3(signature = (inertia, mass, velocity, t_end, transient, tangent_transient, k, tau, blocks, rtol, atol, method, tangent_tol, tangent_control, growth_cap, measured_zero, last_from_trace, integrator, perturb, history_dt, stiffness, radius, distance))]
 #[allow(clippy::too_many_arguments)]
 pub fn lyapunov(
     py: Python<'_>,
@@ -161,6 +162,7 @@ pub fn lyapunov(
     growth_cap: Option<f64>,
     measured_zero: bool,
     last_from_trace: bool,
+    integrator: &str,
     perturb: f64,
     history_dt: Option<f64>,
     stiffness: f64,
@@ -186,6 +188,8 @@ pub fn lyapunov(
         no_growth_cap: growth_cap.is_none(),
         measured_zero,
         last_from_trace,
+        integrator: <IntegratorArg as clap::ValueEnum>::from_str(integrator, false)
+            .map_err(value_error)?,
         perturb,
         history: None,
         history_dt: history_dt.unwrap_or(0.0),

@@ -21,7 +21,8 @@ use clap::{Command as ClapCommand, CommandFactory, FromArgMatches, Parser, Subco
 pub use bifurcation::BifurcationArgs;
 pub use cluster::{MergeArgs, SlurmArgs};
 pub use model::{
-    FloquetArgs, Format, LyapunovArgs, LyapunovRun, SimulateArgs, SimulateRun, StabilityArgs,
+    FloquetArgs, Format, IntegratorArg, LyapunovArgs, LyapunovRun, SimulateArgs, SimulateRun,
+    StabilityArgs,
 };
 pub use plot::{
     DaeArgs, ForceArgs, HistoryArgs, PaperArgs, PhaseArgs, PlotArgs, PlotCommand, SweepPlotArgs,

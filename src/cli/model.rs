@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use peel_lyapunov::{Settings, ZeroMode};
+use peel_lyapunov::{Integrator, Settings, ZeroMode};
 use peel_model::dae_study::Grid;
 use peel_model::Params;
 use peel_solver::Config;
@@ -16,6 +16,13 @@ use crate::report::UsageError;
 pub enum Format {
     Csv,
     Jsonl,
+}
+
+/// The integrator of `peel lyapunov`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum IntegratorArg {
+    Rosenbrock,
+    Ndf,
 }
 
 #[derive(Debug, Args)]
@@ -100,6 +107,10 @@ pub struct LyapunovArgs {
     /// of the cost, and the Liouville mismatch is no longer a check.
     #[arg(long)]
     pub last_from_trace: bool,
+    /// The integrator: the Rosenbrock method of --method, or the variable-order NDF (`ndf`:
+    /// the tangent columns ride on its history, recombined at each QR).
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Rosenbrock)]
+    pub integrator: IntegratorArg,
     /// Relative perturbation of v at the fixed point, the initial state.
     #[arg(long, default_value_t = 0.01)]
     pub perturb: f64,
@@ -218,6 +229,10 @@ impl LyapunovArgs {
             n_blocks: self.blocks,
             history_dt: if history { self.history_dt } else { 0.0 },
             last_from_trace: self.last_from_trace,
+            integrator: match self.integrator {
+                IntegratorArg::Rosenbrock => Integrator::Rosenbrock,
+                IntegratorArg::Ndf => Integrator::Ndf,
+            },
         };
         Ok(LyapunovRun {
             params,

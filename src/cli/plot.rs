@@ -260,6 +260,7 @@ impl HistoryArgs {
             n_blocks: self.blocks,
             history_dt: self.history_dt,
             last_from_trace: false,
+            ..Settings::default()
         }
     }
 

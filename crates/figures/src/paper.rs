@@ -220,6 +220,7 @@ fn fig3e(out: &Output, plan: &PaperPlan, cfg: &Config) -> Result<(), FigureError
             n_blocks: 20,
             history_dt,
             last_from_trace: false,
+            ..Settings::default()
         },
         out,
     )?;

@@ -50,7 +50,7 @@ pub use floquet::{floquet, Floquet, FloquetLiouville};
 pub use flow_defect::FlowDefect;
 pub use kaplan_yorke::kaplan_yorke;
 pub use marks::Mark;
-pub use spectrum::{spectrum, HistoryPoint, Progress, Settings};
+pub use spectrum::{spectrum, HistoryPoint, Integrator, Progress, Settings};
 pub use tracker::{initial_tangents, Blocks, Tracker};
 
 use peel_solver::SolverError;

@@ -2,7 +2,10 @@
 //! [`Settings`]; the result is a [`Spectrum`].
 
 use crate::{LyapunovError, Spectrum, Tracker, ZeroMode};
-use peel_solver::{Config, JacobianDerivative, Problem, Rodas, Stats, StepOutcome};
+use peel_solver::{
+    Bdf, Config, JacobianDerivative, Rodas, SolverError, Stats, StepOutcome, TangentFlow,
+};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Settings of a spectrum run.
@@ -31,6 +34,27 @@ pub struct Settings {
     /// of `J` ([`crate::Tracker::last_from_trace`]).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub last_from_trace: bool,
+    /// Which integrator carries the state and the columns.
+    #[serde(default, skip_serializing_if = "Integrator::is_default")]
+    pub integrator: Integrator,
+}
+
+/// The integrator of a spectrum run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// [`peel_solver::Rodas`] with the configuration's method.
+    #[default]
+    Rosenbrock,
+    /// [`peel_solver::Bdf`], the variable-order NDF (the flow column of the exact zero is
+    /// put in with its history).
+    Ndf,
+}
+
+impl Integrator {
+    pub fn is_default(&self) -> bool {
+        *self == Integrator::default()
+    }
 }
 
 impl Default for Settings {
@@ -45,6 +69,7 @@ impl Default for Settings {
             n_blocks: 20,
             history_dt: 0.0,
             last_from_trace: false,
+            integrator: Integrator::Rosenbrock,
         }
     }
 }
@@ -120,13 +145,40 @@ pub fn spectrum<P: JacobianDerivative<N>, const N: usize>(
     observer: Option<&mut dyn FnMut(Progress<'_>)>,
 ) -> Result<Spectrum, LyapunovError> {
     settings.validate(N)?;
-    let mut solver = Rodas::new(problem, cfg.clone(), t0, y0)?;
+    match settings.integrator {
+        Integrator::Rosenbrock => run(
+            |t, y| Rodas::new(problem, cfg.clone(), t, y),
+            t0,
+            y0,
+            settings,
+            observer,
+        ),
+        Integrator::Ndf => run(
+            |t, y| Bdf::new(problem, cfg.clone(), t, y),
+            t0,
+            y0,
+            settings,
+            observer,
+        ),
+    }
+}
+
+/// [`spectrum`] with the integrator that `make` starts from a state.
+fn run<S: TangentFlow<N>, const N: usize>(
+    make: impl Fn(f64, [f64; N]) -> Result<S, SolverError>,
+    t0: f64,
+    y0: [f64; N],
+    settings: &Settings,
+    observer: Option<&mut dyn FnMut(Progress<'_>)>,
+) -> Result<Spectrum, LyapunovError> {
+    let mut solver = make(t0, y0)?;
     let mut transient_stats = Stats::default();
     if settings.transient > 0.0 {
-        solver.integrate_to(t0 + settings.transient)?;
+        solver.set_stop_time(t0 + settings.transient)?;
+        while solver.advance()? == StepOutcome::Stepped {}
         transient_stats = *solver.stats();
         // A fresh solver for the tangent phase, so its counters tell the tangent run's cost.
-        solver = Rodas::new(problem, cfg.clone(), solver.t(), *solver.y())?;
+        solver = make(solver.t(), *solver.y())?;
     }
     let block_len = settings.t_measure / settings.n_blocks as f64;
     let cols = settings.columns(N);
@@ -181,8 +233,8 @@ fn truncated(mut s: Spectrum, k: usize) -> Spectrum {
 
 /// The measured window, up to the tracker's stop time: the running estimates every
 /// `history_dt` and the observer about 200 times over the whole run (from `t0`).
-fn measure<P: Problem<N>, const N: usize>(
-    tr: &mut Tracker<'_, P, N>,
+fn measure<S: TangentFlow<N>, const N: usize>(
+    tr: &mut Tracker<S, N>,
     settings: &Settings,
     t0: f64,
     mut observer: Option<&mut dyn FnMut(Progress<'_>)>,

@@ -1,14 +1,14 @@
 //! `∫ trace J dt` over an accepted step, for the Liouville checks of spectra and monodromies.
 
-use peel_solver::{Problem, Rodas, SolverError};
+use peel_solver::{Problem, SolverError, TangentFlow};
 
 /// Two-point Gauss–Legendre nodes on [0, 1] (order 4, above the dense output's order 3).
 const GAUSS: [f64; 2] = [0.5 - 0.288_675_134_594_812_9, 0.5 + 0.288_675_134_594_812_9];
 
 /// `∫ trace J dt` over the solver's last step by two-point Gauss quadrature on its dense
 /// output.
-pub(crate) fn over_last_step<P: Problem<N>, const N: usize>(
-    solver: &Rodas<'_, P, N>,
+pub(crate) fn over_last_step<S: TangentFlow<N>, const N: usize>(
+    solver: &S,
 ) -> Result<f64, SolverError> {
     let (a, b) = (solver.t_prev(), solver.t());
     let h = b - a;

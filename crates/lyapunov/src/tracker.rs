@@ -7,7 +7,7 @@ use crate::estimate::{derived, ordered};
 use crate::flow_defect::{norm, DefectSums};
 use crate::marks::{exponent_stderr, trace_rest_stderr, Mark};
 use crate::{qr, LyapunovError, Spectrum, ZeroMode};
-use peel_solver::{JacobianDerivative, Problem, Rodas, StepOutcome};
+use peel_solver::{StepOutcome, TangentFlow};
 
 /// Which series of block boundaries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -18,9 +18,10 @@ pub enum Blocks {
     Closed,
 }
 
-/// State + tangent integration with QR re-orthonormalisation and running totals.
-pub struct Tracker<'a, P: Problem<N>, const N: usize> {
-    solver: Rodas<'a, P, N>,
+/// State + tangent integration with QR re-orthonormalisation and running totals, over any
+/// [`TangentFlow`] integrator (`S`: [`peel_solver::Rodas`] or [`peel_solver::Bdf`]).
+pub struct Tracker<S: TangentFlow<N>, const N: usize> {
+    solver: S,
     cols: usize,
     zero: ZeroMode,
     tau: f64,
@@ -42,7 +43,7 @@ pub struct Tracker<'a, P: Problem<N>, const N: usize> {
     trace_last: bool,
 }
 
-impl<P: Problem<N>, const N: usize> std::fmt::Debug for Tracker<'_, P, N> {
+impl<S: TangentFlow<N> + std::fmt::Debug, const N: usize> std::fmt::Debug for Tracker<S, N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Tracker")
             .field("solver", &self.solver)
@@ -72,12 +73,12 @@ fn invalid(field: &'static str, reason: String) -> LyapunovError {
     LyapunovError::InvalidSettings { field, reason }
 }
 
-impl<'a, P: JacobianDerivative<N>, const N: usize> Tracker<'a, P, N> {
+impl<S: TangentFlow<N>, const N: usize> Tracker<S, N> {
     /// Start from the solver's current state with `cols` tangent columns (with
     /// [`ZeroMode::Exact`] the first is the flow direction, so `cols ≥ 2`) and time blocks of
     /// `time_block` seconds (`INFINITY`: only the caller's).
     pub fn new(
-        mut solver: Rodas<'a, P, N>,
+        mut solver: S,
         cols: usize,
         tau: f64,
         zero: ZeroMode,
@@ -103,14 +104,15 @@ impl<'a, P: JacobianDerivative<N>, const N: usize> Tracker<'a, P, N> {
             ));
         }
         let mut start = initial_tangents::<N>(cols);
+        let f = solver.flow()?;
         if zero == ZeroMode::Exact {
-            start[0] = *solver.dy();
+            start[0] = f;
             let mut r = vec![0.0; cols];
             qr::qr_in_place(&mut start, &mut r);
         }
         solver.set_tangents(&start)?;
         let t = solver.t();
-        let f_norm_prev = norm(solver.dy());
+        let f_norm_prev = norm(&f);
         let tr = Tracker {
             solver,
             cols,
@@ -134,7 +136,7 @@ impl<'a, P: JacobianDerivative<N>, const N: usize> Tracker<'a, P, N> {
     }
 }
 
-impl<P: Problem<N>, const N: usize> Tracker<'_, P, N> {
+impl<S: TangentFlow<N>, const N: usize> Tracker<S, N> {
     /// With `N − 1` columns, report the `N`-th exponent too, from Liouville's formula
     /// `Σ_j λ_j = ⟨trace J⟩` applied to the computed tangent map:
     /// `λ_N = (∫ trace J − Σ_{j<N−1} log|R_jj|) / T`, with its batch-means standard error.
@@ -157,8 +159,8 @@ impl<P: Problem<N>, const N: usize> Tracker<'_, P, N> {
     }
 }
 
-impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
-    pub fn solver(&self) -> &Rodas<'a, P, N> {
+impl<S: TangentFlow<N>, const N: usize> Tracker<S, N> {
+    pub fn solver(&self) -> &S {
         &self.solver
     }
 
@@ -199,7 +201,7 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
 
     /// One solver step, the trace quadrature on it, and a QR when due.
     pub fn step(&mut self) -> Result<StepOutcome, LyapunovError> {
-        let out = self.solver.step()?;
+        let out = self.solver.advance()?;
         if self.measuring {
             self.trace_running += crate::trace::over_last_step(&self.solver)?;
         }
@@ -211,8 +213,11 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
 
     /// The flow direction must exist where the exact zero is used.
     fn check_flow(&self, t: f64) -> Result<(), LyapunovError> {
-        let nf = norm(self.solver.dy());
-        if self.zero == ZeroMode::Exact && !(nf > 0.0 && nf.is_finite()) {
+        if self.zero != ZeroMode::Exact {
+            return Ok(());
+        }
+        let nf = norm(&self.solver.flow()?);
+        if !(nf > 0.0 && nf.is_finite()) {
             return Err(LyapunovError::NoFlow { t });
         }
         Ok(())
@@ -223,7 +228,7 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
     fn replace_flow_column(&mut self) -> Result<f64, LyapunovError> {
         let t = self.solver.t();
         self.check_flow(t)?;
-        let f = *self.solver.dy();
+        let f = self.solver.flow()?;
         let nf = norm(&f);
         if self.measuring {
             let carried = self.solver.tangents()[0];
@@ -231,7 +236,7 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
         }
         let growth = (nf / self.f_norm_prev).ln();
         self.f_norm_prev = nf;
-        self.solver.tangents_mut()[0] = f;
+        self.solver.set_flow_column()?;
         Ok(growth)
     }
 
@@ -242,14 +247,15 @@ impl<'a, P: Problem<N>, const N: usize> Tracker<'a, P, N> {
         };
         let mut r = [0.0; N];
         let k = self.cols;
-        qr::qr_in_place(self.solver.tangents_mut(), &mut r[..k]);
+        self.solver
+            .reorthonormalize(qr::qr_in_place::<N>, &mut r[..k]);
         if flow_growth.is_some() {
             // Householder leaves each column's sign free; carry +f/|f|, so the defect compares
             // like with like.
-            let f = *self.solver.dy();
-            let q0 = &mut self.solver.tangents_mut()[0];
+            let f = self.solver.flow()?;
+            let q0 = &self.solver.tangents()[0];
             if q0.iter().zip(&f).map(|(a, b)| a * b).sum::<f64>() < 0.0 {
-                q0.iter_mut().for_each(|x| *x = -*x);
+                self.solver.negate_tangent(0);
             }
         }
         self.t_last_qr = self.solver.t();

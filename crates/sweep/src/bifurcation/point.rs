@@ -77,6 +77,7 @@ fn fill(
             n_blocks: 10,
             history_dt: 0.0,
             last_from_trace: false,
+            ..Settings::default()
         };
         let sp = spectrum(&model, &cfg, 0.0, end, &settings, None).map_err(|e| e.to_string())?;
         p.steps += sp.stats.n_steps;
