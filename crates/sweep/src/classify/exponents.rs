@@ -20,10 +20,10 @@
 use peel_lyapunov::marks::exponent_stderr;
 use peel_lyapunov::psd::{SpectrumSummary, Welch};
 use peel_lyapunov::zero_one::{zero_one_test, ZeroOne};
-use peel_lyapunov::{Blocks, Spectrum, Tracker, ZeroMode};
+use peel_lyapunov::{Blocks, Integrator, Spectrum, Tracker, ZeroMode};
 use peel_model::TapeModel;
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Config, Rodas, StepOutcome};
+use peel_solver::{Bdf, Config, Rodas, StepOutcome, TangentFlow};
 
 use super::evidence::{ExponentEvidence, Look};
 use super::section::Section;
@@ -55,8 +55,8 @@ pub(super) struct Measured {
 }
 
 /// The look at the current closed-block boundary.
-fn look<P: peel_solver::Problem<4>>(
-    tr: &Tracker<'_, P, 4>,
+fn look<S: peel_solver::TangentFlow<4>>(
+    tr: &Tracker<S, 4>,
     horizon: f64,
     z: f64,
     s: &ClassifierSettings,
@@ -128,10 +128,31 @@ pub(super) fn run(
     cfg: &Config,
     watch: Watch,
 ) -> Result<Measured, ClassifyError> {
+    let (t, y) = (reached.t, reached.y);
+    match s.integrator {
+        Integrator::Rosenbrock => {
+            let solver = Rodas::new(model, cfg.clone(), t, y)?;
+            measure(ctx, model, reached, s, watch, solver)
+        }
+        Integrator::Ndf => {
+            let solver = Bdf::new(model, cfg.clone(), t, y)?;
+            measure(ctx, model, reached, s, watch, solver)
+        }
+    }
+}
+
+/// [`run`] on the integrator `solver`, started where the transient ended.
+fn measure<S: TangentFlow<4>>(
+    ctx: &mut Ctx<'_>,
+    model: &TapeModel,
+    reached: &Reached,
+    s: &ClassifierSettings,
+    watch: Watch,
+    solver: S,
+) -> Result<Measured, ClassifyError> {
     let indicators = watch.indicators;
     let horizons = s.horizons();
     let z = critical_value(s.alpha / horizons.len() as f64, (s.n_batches - 1) as f64);
-    let solver = Rodas::new(model, cfg.clone(), reached.t, reached.y)?;
     let mut tr = Tracker::new(solver, 1 + s.k, 0.0, ZeroMode::Exact, s.block_s)?;
     let t0 = reached.t;
     let hard_stop =
@@ -180,8 +201,10 @@ pub(super) fn run(
         let sv = tr.solver();
         windows.step(sv.t_prev(), sv.y_prev(), sv.t(), sv.y());
         if let (Some(dt), true) = (psd_dt, tr.is_measuring()) {
+            let mut y = [0.0; 4];
             while next_sample <= sv.t() {
-                welch.push(k_force * sv.dense_output(next_sample)[2]);
+                sv.dense_output_into(next_sample, &mut y);
+                welch.push(k_force * y[2]);
                 next_sample += dt;
             }
         }

@@ -1,5 +1,6 @@
 //! [`ClassifierSettings`]: every threshold the classifier uses, recorded with each verdict.
 
+use peel_lyapunov::Integrator;
 use peel_solver::{Config, Method};
 
 use super::starts::StartKind;
@@ -18,6 +19,15 @@ pub struct ClassifierSettings {
     #[serde(skip_serializing_if = "Method::is_default")]
     #[schemars(schema_with = "method_schema")]
     pub method: Method,
+    /// The integrator of the transient and of the measurement with tangents (exponents,
+    /// indicators, re-check): `rosenbrock` (the default, with `method`; every committed
+    /// result) or `ndf` (the variable-order NDF, `peel_solver::Bdf`, the flow column carried
+    /// with its history). The fixed point's stability run and the Floquet monodromy stay on
+    /// the Rosenbrock method. One integrator from the transient on, because the window
+    /// statistics are sums over the steps and must continue over the same kind of steps.
+    /// Left out of the recorded settings when it is the default.
+    #[serde(skip_serializing_if = "Integrator::is_default")]
+    pub integrator: Integrator,
     /// State tolerances of the integrator.
     pub rtol: f64,
     pub atol: f64,
@@ -129,6 +139,7 @@ impl Default for ClassifierSettings {
     fn default() -> Self {
         ClassifierSettings {
             method: Method::Rodas4,
+            integrator: Integrator::Rosenbrock,
             rtol: 1e-8,
             atol: 1e-10,
             tangent_tol: 1e-6,

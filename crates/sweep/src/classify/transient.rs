@@ -7,8 +7,9 @@
 //! `stationary_windows` windows pass the trend test, at the earliest after that many
 //! windows; at `t_transient_max` the measurement starts anyway, marked not stationary.
 
+use peel_lyapunov::Integrator;
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Rodas, StepOutcome};
+use peel_solver::{Bdf, Rodas, StepOutcome, TangentFlow};
 
 use super::evidence::TransientEvidence;
 use super::section::Section;
@@ -46,6 +47,26 @@ pub(super) fn run(
     t_slow: Option<f64>,
     fixed_point: Option<AtFixedPoint<'_>>,
 ) -> Result<Reached, ClassifyError> {
+    match ctx.s.integrator {
+        Integrator::Rosenbrock => {
+            let solver = Rodas::new(ctx.model, ctx.cfg.clone(), t0, y0)?;
+            follow(ctx, solver, t_slow, fixed_point)
+        }
+        Integrator::Ndf => {
+            let solver = Bdf::new(ctx.model, ctx.cfg.clone(), t0, y0)?;
+            follow(ctx, solver, t_slow, fixed_point)
+        }
+    }
+}
+
+/// [`run`] on the integrator `solver`, from its current state.
+fn follow<S: TangentFlow<4>>(
+    ctx: &mut Ctx<'_>,
+    mut solver: S,
+    t_slow: Option<f64>,
+    fixed_point: Option<AtFixedPoint<'_>>,
+) -> Result<Reached, ClassifyError> {
+    let t0 = solver.t();
     let s = ctx.s;
     let len = window_len(ctx, t_slow);
     let mut windows = Windows::new(len, s.window_crossings, ctx.model.params().constants.k, t0);
@@ -53,7 +74,6 @@ pub(super) fn run(
         2 * s.max_long_period + 8 + 2 * s.window_crossings,
         s.zero_one_max_points,
     );
-    let mut solver = Rodas::new(ctx.model, ctx.cfg.clone(), t0, y0)?;
     solver.set_stop_time(t0 + s.t_transient_max)?;
     let v = ctx.model.params().velocity;
     let mut ev = EventDetector::new(move |y: &[f64; 4]| y[3] - v, Direction::Rising);
@@ -62,7 +82,7 @@ pub(super) fn run(
     let mut trend = None;
     let mut at_fixed_point = None;
     loop {
-        let out = solver.step()?;
+        let out = solver.advance()?;
         ctx.tick_budget()?;
         if fixed_point.is_some_and(|back| back(solver.y())) {
             at_fixed_point = Some(solver.t());
