@@ -23,14 +23,17 @@
 //!
 //! ## Map
 //! - [`Tracker`] (`tracker.rs`): incremental: state + tangents, QR, running sums, block means;
-//!   used by the classifier to stop as soon as the evidence suffices.
+//!   used by the classifier to stop as soon as the evidence suffices. Generic over the
+//!   integrator ([`peel_solver::TangentFlow`]): Rodas, or the NDF, whose columns carry a
+//!   history that each QR recombines by `R⁻¹` ([`Integrator`] in the settings).
 //! - [`spectrum`](crate::spectrum()) (`spectrum.rs`): a whole run (transient, tangent
 //!   transient, measurement) with its [`Settings`] → [`Spectrum`].
 //! - [`floquet`](crate::floquet()) (`floquet.rs`) → [`Floquet`].
 //! - [`kaplan_yorke`] (`kaplan_yorke.rs`); [`qr::qr_in_place`]; [`LyapunovError`].
 //!
-//! Everything that integrates tangents needs the Jacobian's derivative
-//! ([`peel_solver::JacobianDerivative`]).
+//! Everything that integrates tangents on Rodas needs the Jacobian's derivative
+//! ([`peel_solver::JacobianDerivative`]; the coupling of its stages); the NDF's staggered
+//! corrector needs only the Jacobian.
 
 mod estimate;
 mod floquet;

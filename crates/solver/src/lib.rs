@@ -38,8 +38,11 @@
 //!   dense output), the methods' coefficients ([`Method`]: Rodas4, Rodas5P) and their order
 //!   conditions in `tableau/`.
 //! - [`Bdf`]: a variable-order NDF/BDF (orders 1–5, Shampine & Reichelt 1997) with Jacobian
-//!   reuse, for the state alone: the multistep alternative measured against Rodas at tight
-//!   tolerances (BENCHMARKS.md).
+//!   reuse, optionally with tangent columns (the staggered corrector: `Y' = J Y` by the same
+//!   formula, solved exactly with the Jacobian at the new state): the multistep alternative,
+//!   faster than Rodas at tight tolerances (BENCHMARKS.md).
+//! - [`TangentFlow`] (`tangent_flow.rs`): what a Lyapunov estimator needs of either
+//!   integrator with tangents.
 //! - [`events`]: zero crossings of a function of the state, located on the dense output.
 //! - [`problems`]: the standard test problems shared by tests and benches.
 //! - [`SolverError`]: why an integration stopped.

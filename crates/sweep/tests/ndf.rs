@@ -1,0 +1,50 @@
+//! The classifier with `integrator = ndf` (transient and tangent measurement on the NDF) on
+//! two of the paper's points, against what the Rosenbrock classifier finds there (the
+//! committed `results/paper-fig5`, the code of commit 587e1ae): the same class, the same
+//! cycle, the same exponents within their error bars. Release speed: `cargo test --profile
+//! ci`.
+
+use peel_lyapunov::Integrator;
+use peel_model::Params;
+use peel_sweep::{classify, Class, ClassifierSettings, PointResult};
+
+fn ndf(i: f64, m: f64, v: f64) -> PointResult {
+    let s = ClassifierSettings {
+        integrator: Integrator::Ndf,
+        ..ClassifierSettings::default()
+    };
+    let r = classify(&Params::new(i, m, v).unwrap(), &s);
+    for l in &r.evidence.chain {
+        eprintln!("  {l}");
+    }
+    r
+}
+
+/// (1e-2, 1e-2, 1): a period-1 cycle; Rodas4's classifier gives the period 0.2162831078 s and
+/// the Floquet exponents (0, −7.11744, −7.11744, −36.7977) 1/s. The NDF's transient ends
+/// elsewhere and its section point differs, but the cycle is the same: period within 1e-6
+/// relative, exponents within 1e-4 relative.
+#[test]
+fn ndf_classifier_finds_the_same_cycle() {
+    let r = ndf(1e-2, 1e-2, 1.0);
+    assert_eq!(r.class, Class::Periodic, "{r:?}");
+    let p = r.period.expect("a period");
+    assert!((p / 0.216_283_107_8 - 1.0).abs() < 1e-6, "period {p}");
+    let want = [0.0, -7.117_44, -7.117_44, -36.7977];
+    for (x, w) in r.exponents.iter().zip(want) {
+        assert!((x - w).abs() <= 1e-4 * w.abs().max(1.0), "{:?}", r.exponents);
+    }
+}
+
+/// (1e-2, 0.1, 1): chaotic (the paper's Fig. 3, λ1 ≈ 4.4 1/s); the Rosenbrock classifier
+/// measures λa = 4.44, λb = 0.16 at 200 s. On the NDF: chaotic again, confirmed by the re-check
+/// at rtol/10 and by both second indicators, λa within its half-width of 4.4.
+#[test]
+fn ndf_classifier_finds_the_chaotic_point() {
+    let r = ndf(1e-2, 0.1, 1.0);
+    assert_eq!(r.class, Class::Chaotic, "{r:?}");
+    let look = r.evidence.exponents.as_ref().unwrap().looks.last().unwrap();
+    let (la, half) = (look.exponents[0], look.bounds[0]);
+    assert!((la - 4.4).abs() < half, "λa = {la} ± {half}");
+    assert!(r.evidence.recheck.as_ref().unwrap().agrees);
+}
