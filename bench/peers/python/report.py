@@ -191,30 +191,34 @@ def markdown(res, groups, targets):
       "the tools' step sequences differ, so each λ1 is a different sample of the same quantity.")
     w("")
     w("| tool | simulated s (timed) | λ1 (1/s) ± stderr | steps | wall s | CPU s | CPU ms per sim s | "
-      f"CPU s for {L['tt'] + L['tm']:g} s (est.) | ratio CPU | ratio wall | n | ratio CPU vs Rodas5P |")
-    w("|---|---|---|---|---|---|---|---|---|---|---|---|")
+      f"CPU s for {L['tt'] + L['tm']:g} s (est.) | ratio CPU | ratio wall | n | ratio CPU vs Rodas5P | "
+      "ratio CPU vs NDF |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in res["lyapunov"]:
         if "failed" in r:
-            w(f"| {r['tool']} | failed: {r['failed'][:80]} | | | | | | | | | | |")
+            w(f"| {r['tool']} | failed: {r['failed'][:80]} | | | | | | | | | | | |")
             continue
         sim = r["tangent_transient"] + r["t_measure"]
         lam = (f"{r['lambda1']:.3f} ± {r['stderr']:.3f}" if not r["short"] else f"({r['lambda1']:.2f}, short run)")
         est = " (extrap.)" if r["short"] else ""
         name = f"**{r['tool']}**" if r["tool"].startswith("peel") else r["tool"]
         r5 = f"{r['ratio_cpu_r5p']:.2f}" if "ratio_cpu_r5p" in r else ""
+        rb = f"{r['ratio_cpu_bdf']:.2f}" if "ratio_cpu_bdf" in r else ""
         w(f"| {name} | {sim:g} | {lam} | {g(r['steps'])} | "
-          f"{r['wall']:.2f} | {r['cpu']:.2f} | {r['cpu_per_sim_s'] * 1e3:.1f} | {r['cpu_full_est']:.1f}{est} | "
-          f"{r.get('ratio_cpu', float('nan')):.2f} | {r.get('ratio_wall', float('nan')):.2f} | {r['n']} | {r5} |")
+          f"{r['wall']:.2f} | {r['cpu']:.2f} | {r['cpu_per_sim_s'] * 1e3:.1f} | {r['cpu_full_est']:.2f}{est} | "
+          f"{r.get('ratio_cpu', float('nan')):.2f} | {r.get('ratio_wall', float('nan')):.2f} | {r['n']} | {r5} | "
+          f"{rb} |")
     w("")
     w("Targets for λ1 (CPU ratio, same simulated time and settings, error bars of the same size):")
     w("")
-    w("| peers | target | best peer vs Rodas4 (ratio) | met? | best peer vs Rodas5P (ratio) | met? |")
-    w("|---|---|---|---|---|---|")
+    w("| peers | target | best peer vs Rodas4 (ratio) | met? | best peer vs Rodas5P (ratio) | met? | "
+      "best peer vs NDF (ratio) | met? |")
+    w("|---|---|---|---|---|---|---|---|")
     for grp, tl in groups.items():
         tgt = targets[grp]
         tdesc = "ahead (>1×)" if tgt == 1 else f"≥{tgt:g}×"
         cells = []
-        for sfx in ("", "_r5p"):
+        for sfx in ("", "_r5p", "_bdf"):
             key = "ratio_cpu" + sfx
             rows = [r for r in res["lyapunov"] if r["tool"] in tl and key in r]
             if not rows:
@@ -223,7 +227,7 @@ def markdown(res, groups, targets):
             best = min(rows, key=lambda r: r[key])
             met = best[key] >= tgt if tgt > 1 else best[key] > 1
             cells.append(f"{best['tool']} ({best[key]:.2f}×) | {'yes' if met else '**no**'}")
-        w(f"| {grp} | {tdesc} | {cells[0]} | {cells[1]} |")
+        w(f"| {grp} | {tdesc} | {cells[0]} | {cells[1]} | {cells[2]} |")
     w("")
     if "diag" in res:
         w("### Where peel's steps go (rtol 1e-8, untimed, `peel-peers diag`)")

@@ -66,7 +66,7 @@ LYAP = {
     "atol": 1e-10,
     "ttol": 1e-6,
 }
-LYAP_FULL = ["peel", "peel-rodas5p", "diffsol-bdf", "diffsol-esdirk34", "numbalsoda-lsoda"]
+LYAP_FULL = ["peel", "peel-rodas5p", "peel-bdf", "diffsol-bdf", "diffsol-esdirk34", "numbalsoda-lsoda"]
 LYAP_SHORT = ["scipy-LSODA-py", "scipy-BDF-py"]
 
 GROUPS = {

@@ -21,7 +21,7 @@ mod model;
 
 use cpu_time::ProcessTime;
 use model::Tape;
-use peel_lyapunov::{initial_tangents, spectrum, Settings, ZeroMode};
+use peel_lyapunov::{initial_tangents, spectrum, Integrator, Settings, ZeroMode};
 use peel_model::{Params, Problem, TapeModel};
 use peel_solver::{Bdf, Config, Method, Rodas};
 use serde::{Deserialize, Serialize};
@@ -269,9 +269,12 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
     let p = point(init, "chaotic");
     let (rtol, atol, ttol) = (1e-8, 1e-10, 1e-6);
     let (res, wall, cpu) = match tool {
-        "peel" | "peel-rodas5p" => {
+        "peel" | "peel-rodas5p" | "peel-bdf" => {
             let model = p.peel_model();
-            let method = peel_method(tool).unwrap();
+            let (method, integrator) = match peel_method(tool) {
+                Some(m) => (m, Integrator::Rosenbrock),
+                None => (Method::Rodas4, Integrator::Ndf),
+            };
             timed(|| {
                 let cfg = peel_config(rtol)
                     .with_tangent_tol(ttol, ttol)
@@ -287,6 +290,7 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
                     n_blocks,
                     history_dt: 0.0,
                     last_from_trace: false,
+                    integrator,
                 };
                 let sp = spectrum(&model, &cfg, p.t0, p.y0, &settings, None).unwrap();
                 dsol::LyapOut {
@@ -306,11 +310,7 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
             })
         }
     };
-    let tau_used = if peel_method(tool).is_some() {
-        0.0
-    } else {
-        tau
-    };
+    let tau_used = if tool.starts_with("peel") { 0.0 } else { tau };
     json!({"tool": tool, "point": p.name, "rtol": rtol, "atol": atol, "tangent_tol": ttol,
         "tangent_transient": tt, "t_measure": tm, "tau": tau_used, "n_blocks": n_blocks,
         "wall": wall, "cpu": cpu, "lambda1": res.lambda, "stderr": res.stderr,
