@@ -60,15 +60,7 @@ fn assert_steps_allocate_nothing<P: Problem<4>>(
     let change = region.change();
     let accepted = s.stats().n_accepted - accepted_before;
     assert_eq!(accepted, u64::from(STEPS), "{what}");
-    assert_eq!(
-        (
-            change.allocations,
-            change.reallocations,
-            change.deallocations
-        ),
-        (0, 0, 0),
-        "{what}: {STEPS} steps touched the heap: {change:?}"
-    );
+    assert_no_heap(&format!("{what}: {STEPS} steps touched the heap"), &change);
 }
 
 #[test]
@@ -92,17 +84,25 @@ fn bdf_steps_do_not_allocate() {
         }
         let change = region.change();
         assert_eq!(s.stats().n_accepted - before, u64::from(STEPS));
-        assert_eq!(
-            (
-                change.allocations,
-                change.reallocations,
-                change.deallocations
-            ),
-            (0, 0, 0),
-            "BDF at ({i}, {m}, {v}): {STEPS} steps touched the heap: {change:?}"
+        assert_no_heap(
+            &format!("BDF at ({i}, {m}, {v}): {STEPS} steps touched the heap"),
+            &change,
         );
         bdf_tangent_steps_do_not_allocate(&p, (i, m, v));
     }
+}
+
+/// Fails when the counted region allocated, reallocated or freed anything.
+fn assert_no_heap(what: &str, change: &stats_alloc::Stats) {
+    assert_eq!(
+        (
+            change.allocations,
+            change.reallocations,
+            change.deallocations
+        ),
+        (0, 0, 0),
+        "{what}: {change:?}"
+    );
 }
 
 /// Modified Gram–Schmidt, enough of a QR kernel for the allocation count.
@@ -144,14 +144,9 @@ fn bdf_tangent_steps_do_not_allocate(p: &TapeModel, (i, m, v): (f64, f64, f64)) 
         }
         let change = region.change();
         assert_eq!(s.stats().n_accepted - before, u64::from(STEPS));
-        assert_eq!(
-            (
-                change.allocations,
-                change.reallocations,
-                change.deallocations
-            ),
-            (0, 0, 0),
-            "BDF, k = {k} tangents at ({i}, {m}, {v}): {STEPS} steps touched the heap: {change:?}"
+        assert_no_heap(
+            &format!("BDF, k = {k} tangents at ({i}, {m}, {v}): {STEPS} steps touched the heap"),
+            &change,
         );
     }
 }

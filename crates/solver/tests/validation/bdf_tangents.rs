@@ -2,7 +2,7 @@
 //! Stewart 1985): against the flow derivative by central differences, and the linearity that
 //! re-orthonormalisation relies on (`Bdf::transform_tangents` carries the columns' history).
 
-use super::common::solve;
+use super::common::against_flow_derivative;
 use peel_solver::problems::{Lorenz, VanDerPolMu};
 use peel_solver::{Bdf, Config, Problem};
 
@@ -29,22 +29,8 @@ fn ndf_tangents_equal_the_flow_derivative() {
         let mut s = Bdf::new(p, cfg, 0.0, y0).unwrap();
         s.set_tangents(&identity::<N>()).unwrap();
         s.integrate_to(t_end).unwrap();
-        let tangents = s.tangents().to_vec();
         let tight = || Config::default().with_rtol(1e-12).with_atol(1e-12);
-        let delta = 1e-5;
-        let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
-        for j in 0..N {
-            let (mut yp, mut ym) = (y0, y0);
-            yp[j] += delta;
-            ym[j] -= delta;
-            let (fp, _) = solve(p, tight(), yp, t_end);
-            let (fm, _) = solve(p, tight(), ym, t_end);
-            for i in 0..N {
-                let fd = (fp[i] - fm[i]) / (2.0 * delta);
-                worst = worst.max((tangents[j][i] - fd).abs());
-                scale = scale.max(fd.abs());
-            }
-        }
+        let (worst, scale) = against_flow_derivative(p, tight, y0, t_end, 1e-5, s.tangents());
         println!(
             "NDF {name}: max |Y - dφ/dy0| / max |dφ/dy0| = {:.2e} ({:?})",
             worst / scale,

@@ -49,3 +49,30 @@ pub fn log_log_slope(a: &[f64], b: &[f64]) -> f64 {
     let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
     sxy / sxx
 }
+
+/// The derivative of the flow `∂φ_t(y0)/∂y0` by central differences (`δ`) of two state
+/// integrations with `cfg` per column, and its largest deviation from `tangents` (columns)
+/// with the largest entry: `(max |Y − dφ/dy0|, max |dφ/dy0|)`.
+pub fn against_flow_derivative<P: Problem<N>, const N: usize>(
+    p: &P,
+    cfg: impl Fn() -> Config,
+    y0: [f64; N],
+    t_end: f64,
+    delta: f64,
+    tangents: &[[f64; N]],
+) -> (f64, f64) {
+    let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
+    for j in 0..N {
+        let (mut yp, mut ym) = (y0, y0);
+        yp[j] += delta;
+        ym[j] -= delta;
+        let (fp, _) = solve(p, cfg(), yp, t_end);
+        let (fm, _) = solve(p, cfg(), ym, t_end);
+        for i in 0..N {
+            let fd = (fp[i] - fm[i]) / (2.0 * delta);
+            worst = worst.max((tangents[j][i] - fd).abs());
+            scale = scale.max(fd.abs());
+        }
+    }
+    (worst, scale)
+}

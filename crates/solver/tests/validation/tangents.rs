@@ -1,6 +1,6 @@
 //! Tangent (variational) integration with the exact Jacobian derivative.
 
-use super::common::solve;
+use super::common::against_flow_derivative;
 use peel_solver::problems::{Lorenz, VanDerPolMu};
 use peel_solver::{Config, JacobianDerivative, Method, Rodas};
 
@@ -32,22 +32,7 @@ fn tangents_equal_the_flow_derivative() {
         }
         s.set_tangents(&eye).unwrap();
         s.integrate_to(t_end).unwrap();
-        let tangents = s.tangents().to_vec();
-        let delta = 1e-5;
-        let mut worst: f64 = 0.0;
-        let mut scale: f64 = 0.0;
-        for j in 0..N {
-            let (mut yp, mut ym) = (y0, y0);
-            yp[j] += delta;
-            ym[j] -= delta;
-            let (fp, _) = solve(p, tight(), yp, t_end);
-            let (fm, _) = solve(p, tight(), ym, t_end);
-            for i in 0..N {
-                let fd = (fp[i] - fm[i]) / (2.0 * delta);
-                worst = worst.max((tangents[j][i] - fd).abs());
-                scale = scale.max(fd.abs());
-            }
-        }
+        let (worst, scale) = against_flow_derivative(p, tight, y0, t_end, 1e-5, s.tangents());
         let name = format!("{name} ({})", method.name());
         println!("{name}: max |Y - dφ/dy0| = {worst:.2e}, max |dφ/dy0| = {scale:.2e}");
         assert!(
