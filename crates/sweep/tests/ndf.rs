@@ -32,7 +32,11 @@ fn ndf_classifier_finds_the_same_cycle() {
     assert!((p / 0.216_283_107_8 - 1.0).abs() < 1e-6, "period {p}");
     let want = [0.0, -7.117_44, -7.117_44, -36.7977];
     for (x, w) in r.exponents.iter().zip(want) {
-        assert!((x - w).abs() <= 1e-4 * w.abs().max(1.0), "{:?}", r.exponents);
+        assert!(
+            (x - w).abs() <= 1e-4 * w.abs().max(1.0),
+            "{:?}",
+            r.exponents
+        );
     }
 }
 
