@@ -19,8 +19,8 @@ def lyapunov(
     inertia: float, mass: float, velocity: float, t_end: float, transient: float,
     tangent_transient: float, k: int, tau: float, blocks: int, rtol: float, atol: float,
     method: str, tangent_tol: float, tangent_control: bool, growth_cap: Optional[float],
-    measured_zero: bool, last_from_trace: bool, perturb: float, history_dt: Optional[float],
-    stiffness: float, radius: float, distance: float,
+    measured_zero: bool, last_from_trace: bool, integrator: str, perturb: float,
+    history_dt: Optional[float], stiffness: float, radius: float, distance: float,
 ) -> str: ...
 def classify(
     inertia: float, mass: float, velocity: float, settings_file: Optional[str],
