@@ -224,8 +224,9 @@ impl<S: TangentFlow<N>, const N: usize> Tracker<S, N> {
     }
 
     /// With the exact zero, compare the carried first column with `f` (the defect), then put
-    /// `f` itself there, so the QR makes the other columns orthogonal to the flow.
-    fn replace_flow_column(&mut self) -> Result<f64, LyapunovError> {
+    /// `f` itself there, so the QR makes the other columns orthogonal to the flow. Returns the
+    /// growth of `|f|` since the last QR and `f`.
+    fn replace_flow_column(&mut self) -> Result<(f64, [f64; N]), LyapunovError> {
         let t = self.solver.t();
         self.check_flow(t)?;
         let f = self.solver.flow()?;
@@ -237,7 +238,7 @@ impl<S: TangentFlow<N>, const N: usize> Tracker<S, N> {
         let growth = (nf / self.f_norm_prev).ln();
         self.f_norm_prev = nf;
         self.solver.set_flow_column()?;
-        Ok(growth)
+        Ok((growth, f))
     }
 
     fn qr_now(&mut self) -> Result<(), LyapunovError> {
@@ -249,10 +250,9 @@ impl<S: TangentFlow<N>, const N: usize> Tracker<S, N> {
         let k = self.cols;
         self.solver
             .reorthonormalize(qr::qr_in_place::<N>, &mut r[..k]);
-        if flow_growth.is_some() {
+        if let Some((_, f)) = flow_growth {
             // Householder leaves each column's sign free; carry +f/|f|, so the defect compares
             // like with like.
-            let f = self.solver.flow()?;
             let q0 = &self.solver.tangents()[0];
             if q0.iter().zip(&f).map(|(a, b)| a * b).sum::<f64>() < 0.0 {
                 self.solver.negate_tangent(0);
@@ -263,7 +263,7 @@ impl<S: TangentFlow<N>, const N: usize> Tracker<S, N> {
             return Ok(());
         }
         // Column 0 of the exact mode holds ln(|f| / |f at the start|), not an exponent.
-        if let Some(g) = flow_growth {
+        if let Some((g, _)) = flow_growth {
             r[0] = g.exp();
         }
         for j in 0..k {

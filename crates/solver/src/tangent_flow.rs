@@ -10,7 +10,7 @@
 //! history ([`TangentFlow::set_flow_column`]: `f(y(t))` solves the variational equation).
 
 use crate::events::StepView;
-use crate::{Bdf, Config, JacobianDerivative, Problem, Rodas, SolverError, Stats, StepOutcome};
+use crate::{Bdf, JacobianDerivative, Problem, Rodas, SolverError, Stats, StepOutcome};
 
 /// A QR kernel: factor the columns in place into `Q` (the columns on return) and `|R_jj|`.
 pub type QrKernel<const N: usize> = fn(&mut [[f64; N]], &mut [f64]);
@@ -36,7 +36,6 @@ pub trait TangentFlow<const N: usize>: StepView<N> {
     /// `r[j] = |R_jj|`.
     fn reorthonormalize(&mut self, qr: QrKernel<N>, r: &mut [f64]);
     fn stats(&self) -> &Stats;
-    fn config(&self) -> &Config;
 }
 
 impl<P: JacobianDerivative<N>, const N: usize> TangentFlow<N> for Rodas<'_, P, N> {
@@ -74,9 +73,6 @@ impl<P: JacobianDerivative<N>, const N: usize> TangentFlow<N> for Rodas<'_, P, N
     }
     fn stats(&self) -> &Stats {
         Rodas::stats(self)
-    }
-    fn config(&self) -> &Config {
-        Rodas::config(self)
     }
 }
 
@@ -132,9 +128,6 @@ impl<P: Problem<N>, const N: usize> TangentFlow<N> for Bdf<'_, P, N> {
     }
     fn stats(&self) -> &Stats {
         Bdf::stats(self)
-    }
-    fn config(&self) -> &Config {
-        Bdf::config(self)
     }
 }
 

@@ -71,6 +71,26 @@ pub(crate) fn change_step<const N: usize>(d: &mut [[f64; N]; ROWS], order: usize
     }
 }
 
+/// An accepted step of order `order` with corrector difference `corr = x_{n+1} − x⁽⁰⁾`:
+/// `∇^{k+1} x_{n+1} = corr`, `∇^{k+2} x_{n+1} = corr − ∇^{k+1} x_n`, and the lower rows by
+/// summing upwards, `∇^j x_{n+1} = ∇^j x_n + ∇^{j+1} x_{n+1}` (Shampine & Reichelt 1997,
+/// Sect. 2.2).
+pub(crate) fn push_correction<const N: usize>(
+    d: &mut [[f64; N]; ROWS],
+    corr: &[f64; N],
+    order: usize,
+) {
+    for i in 0..N {
+        d[order + 2][i] = corr[i] - d[order + 1][i];
+        d[order + 1][i] = corr[i];
+    }
+    for j in (0..=order).rev() {
+        for i in 0..N {
+            d[j][i] += d[j + 1][i];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

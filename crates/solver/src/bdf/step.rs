@@ -2,7 +2,7 @@
 //! the next order and step size (Shampine & Reichelt 1997, Sect. 2; the step-size constants
 //! are scipy's BDF's, the Newton tolerance is set in `mod.rs`).
 
-use super::differences::change_step;
+use super::differences::{change_step, push_correction};
 use super::{Bdf, MAX_ORDER};
 use crate::{Problem, SolverError};
 
@@ -220,15 +220,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         self.t = if t_new >= t_stop { t_stop } else { t_new };
         self.stats.n_accepted += 1;
         self.n_equal += 1;
-        for i in 0..N {
-            self.d[k + 2][i] = d[i] - self.d[k + 1][i];
-            self.d[k + 1][i] = d[i];
-        }
-        for j in (0..=k).rev() {
-            for i in 0..N {
-                self.d[j][i] += self.d[j + 1][i];
-            }
-        }
+        push_correction(&mut self.d, &d, k);
         // The corrector's solution, not the sum of differences, is the state (they agree
         // to roundoff; this keeps the stored state the one the error test judged).
         self.d[0] = y;

@@ -17,7 +17,7 @@
 //! history of `Y T` is the history of `Y` times `T`, so [`Bdf::transform_tangents`] applies
 //! `T` to every backward difference and the next step continues at full order.
 
-use super::differences::change_step;
+use super::differences::{change_step, push_correction};
 use super::{Bdf, ROWS};
 use crate::linalg::mat_vec;
 use crate::{OutOfDomain, Problem, SolverError};
@@ -247,16 +247,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
             let pred: f64 = tan.flow.iter().take(k + 1).map(|r| r[i]).sum();
             df[i] = (psi[i] + d_state[i]) / c - pred;
         }
-        let fl = &mut tan.flow;
-        for i in 0..N {
-            fl[k + 2][i] = df[i] - fl[k + 1][i];
-            fl[k + 1][i] = df[i];
-        }
-        for j in (0..=k).rev() {
-            for i in 0..N {
-                fl[j][i] += fl[j + 1][i];
-            }
-        }
+        push_correction(&mut tan.flow, &df, k);
         let d = &mut tan.d;
         for c in 0..tan.k {
             let corr = tan.corr[c];
