@@ -34,7 +34,7 @@ def numba_functions():
 
         t0 = time.perf_counter()
         c0 = time.process_time()
-        rhs_nb, jac_nb, a4, a8 = tape.make_numba()
+        rhs_nb, jac_nb, a4, a8, a12 = tape.make_numba()
         p = tape.params_array(1e-2, 0.1, 1.0, 1000.0, 0.1, 1.0)
         y = np.array([0.0, 10.0, 0.27, 1.0])
         rhs_nb(0.0, y, p)
@@ -43,10 +43,12 @@ def numba_functions():
         lsoda(a4, y, np.array([0.0, 1e-6]), data=d, rtol=1e-6, atol=1e-8, mxstep=MXSTEP)
         lsoda(a8, np.concatenate([y, np.ones(4) * 0.5]), np.array([0.0, 1e-6]), data=d, rtol=1e-6, atol=1e-8,
               mxstep=MXSTEP)
+        lsoda(a12, np.concatenate([y, np.ones(8) * 0.5]), np.array([0.0, 1e-6]), data=d, rtol=1e-6, atol=1e-8,
+              mxstep=MXSTEP)
         solve_ivp(rhs_nb, (0.0, 1e-6), y, method="LSODA", jac=jac_nb, args=(p,))
         JIT["wall"] = time.perf_counter() - t0
         JIT["cpu"] = time.process_time() - c0
-        _NUMBA = (rhs_nb, jac_nb, a4, a8)
+        _NUMBA = (rhs_nb, jac_nb, a4, a8, a12)
     return _NUMBA
 
 
@@ -59,7 +61,7 @@ class Models:
         args = (point["inertia"], point["mass"], point["velocity"], point["k"], point["r"], point["l"])
         self.py = tape.make_python(*args)
         self.p = tape.params_array(*args)
-        self.rhs_nb, self.jac_nb, self.addr4, self.addr8 = numba_functions()
+        self.rhs_nb, self.jac_nb, self.addr4, self.addr8, self.addr12 = numba_functions()
 
     def data(self):
         import tape
@@ -159,3 +161,49 @@ def lyap_tool(models, tool, y0, w0, t0, t_transient, t_measure, tau, n_blocks, r
     return {"tool": tool, "lambda1": lam, "stderr": stderr, "wall": wall, "cpu": cpu, "steps": steps,
             "nfev": nfev, "tangent_transient": t_transient, "t_measure": t_measure, "tau": tau,
             "n_blocks": n_blocks, "rtol": rtol, "atol": atol, "tangent_tol": ttol}
+
+
+def lyap2_numbalsoda(models, y0, w2, t0, t_transient, t_measure, tau, n_blocks, rtol, atol, ttol):
+    """lambda1 and lambda2 from two tangent columns under numbalsoda's lsoda, re-orthonormalised
+    every tau by Gram-Schmidt (Benettin et al. 1980); the columns are carried at norm ttol/atol
+    as in ``lyap_tool``."""
+    from numbalsoda import lsoda
+
+    n_tr = round(t_transient / tau)
+    n_meas = round(t_measure / tau)
+    data = models.data()
+    s = ttol / atol
+    z = np.concatenate([np.array(y0, dtype=np.float64)] + [np.array(w, dtype=np.float64) * s for w in w2])
+    logs = [[], []]
+    c0 = time.process_time()
+    wall0 = time.perf_counter()
+    for kk in range(1, n_tr + n_meas + 1):
+        ta, tb = t0 + (kk - 1) * tau, t0 + kk * tau
+        usol, ok = lsoda(models.addr12, z, np.array([ta, tb]), data=data, rtol=rtol, atol=atol, mxstep=MXSTEP)
+        if not ok:
+            raise RuntimeError("numbalsoda failed")
+        z = usol[-1].copy()
+        a, b = z[4:8] / s, z[8:12] / s
+        na = math.sqrt(float(np.dot(a, a)))
+        a = a / na
+        b = b - float(np.dot(a, b)) * a
+        nb_ = math.sqrt(float(np.dot(b, b)))
+        b = b / nb_
+        if kk > n_tr:
+            logs[0].append(math.log(na))
+            logs[1].append(math.log(nb_))
+        z[4:8], z[8:12] = a * s, b * s
+    wall = time.perf_counter() - wall0
+    cpu = time.process_time() - c0
+    lams, errs = [], []
+    per = max(1, n_meas // n_blocks)
+    for lg in logs:
+        lams.append(sum(lg) / (n_meas * tau))
+        blocks = [sum(lg[i:i + per]) / (len(lg[i:i + per]) * tau) for i in range(0, len(lg), per)]
+        nb = len(blocks)
+        mean = sum(blocks) / nb
+        errs.append(math.sqrt(sum((x - mean) ** 2 for x in blocks) / (nb - 1) / nb))
+    return {"tool": "numbalsoda-lsoda", "k": 2, "lambda1": lams[0], "stderr": errs[0], "exponents": lams,
+            "stderrs": errs, "wall": wall, "cpu": cpu, "steps": None, "nfev": int(data[0]),
+            "tangent_transient": t_transient, "t_measure": t_measure, "tau": tau, "n_blocks": n_blocks,
+            "rtol": rtol, "atol": atol, "tangent_tol": ttol}

@@ -229,6 +229,36 @@ def markdown(res, groups, targets):
             cells.append(f"{best['tool']} ({best[key]:.2f}×) | {'yes' if met else '**no**'}")
         w(f"| {grp} | {tdesc} | {cells[0]} | {cells[1]} | {cells[2]} |")
     w("")
+    if res.get("lyapunov2"):
+        w(f"### Two tangent columns (k = 2), {POINT_LABEL['chaotic']}")
+        w("")
+        w("The same settings with two columns: λ1 and the flow's zero λ2, both measured (peel's exact zero "
+          "is not used, so every tool does the same work). Peers: the 12-variable state + two-column "
+          f"system, Gram–Schmidt every tau = {L['tau']:g} s; peel: QR after every step. Full runs "
+          f"({L['tt'] + L['tm']:g} s), medians of n.")
+        w("")
+        w("| tool | λ1 ± stderr | λ2 ± stderr | steps | wall s | CPU s (all runs) | ratio CPU vs Rodas4 | "
+          "ratio CPU vs NDF | n |")
+        w("|---|---|---|---|---|---|---|---|---|")
+        for r in res["lyapunov2"]:
+            if "failed" in r:
+                w(f"| {r['tool']} | failed: {r['failed'][:80]} | | | | | | | |")
+                continue
+            e, s = r["exponents"], r["stderrs"]
+            name = f"**{r['tool']}**" if r["tool"].startswith("peel") else r["tool"]
+            ra = f"{r['ratio_cpu']:.2f}" if "ratio_cpu" in r else ""
+            rb = f"{r['ratio_cpu_bdf']:.2f}" if "ratio_cpu_bdf" in r else ""
+            cpus = ", ".join(f"{c:.2f}" for c in r["cpu_all"])
+            w(f"| {name} | {e[0]:.3f} ± {s[0]:.3f} | {e[1]:.4f} ± {s[1]:.4f} | {g(r['steps'])} | {r['wall']:.2f} | "
+              f"{r['cpu']:.2f} ({cpus}) | {ra} | {rb} | {r['n']} |")
+        w("")
+        peers2 = [r for r in res["lyapunov2"] if not r["tool"].startswith("peel") and "ratio_cpu_bdf" in r]
+        if peers2:
+            best = min(peers2, key=lambda r: r["ratio_cpu_bdf"])
+            met = "met" if best["ratio_cpu_bdf"] >= 1.5 else "**not met**"
+            w(f"Target (≥1.5× against the best compiled peer): best peer {best['tool']} at "
+              f"{best['ratio_cpu_bdf']:.2f}× the NDF's CPU: {met}.")
+            w("")
     if "diag" in res:
         w("### Where peel's steps go (rtol 1e-8, untimed, `peel-peers diag`)")
         w("")

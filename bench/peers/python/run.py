@@ -7,7 +7,8 @@ venv target/peers-venv. Steps:
    at rtol 1e-12, all to the end of the span;
 4. agreement check: every tool at rtol 1e-10 over a short run against peel (fails loudly);
 5. work-precision: every (point, rtol, tool) measured REPEATS times, round robin;
-6. leading Lyapunov exponent at (1e-2, 0.1, 1), round robin;
+6. leading Lyapunov exponent at (1e-2, 0.1, 1), round robin, with one tangent column and
+   with two (k = 2: compiled tools only);
 7. results JSON (target/peers/results.json) and the Markdown section of BENCHMARKS.md.
 
 Error of a run: max_i |y_i(T) - ref_i(T)| / s_i with s_i = max |y_i| over the reference
@@ -68,6 +69,9 @@ LYAP = {
 }
 LYAP_FULL = ["peel", "peel-rodas5p", "peel-bdf", "diffsol-bdf", "diffsol-esdirk34", "numbalsoda-lsoda"]
 LYAP_SHORT = ["scipy-LSODA-py", "scipy-BDF-py"]
+# Two tangent columns (λ1 and the flow's zero, both measured): the tools a physicist would
+# pick for a spectrum, compiled.
+LYAP2 = ["peel", "peel-bdf", "diffsol-bdf", "numbalsoda-lsoda"]
 
 GROUPS = {
     "SciPy, pure-Python RHS": ["scipy-Radau-py", "scipy-BDF-py", "scipy-LSODA-py"],
@@ -388,6 +392,40 @@ def main():
                 row["ratio_cpu" + sfx] = row["cpu_full_est"] / pl["cpu_full_est"]
                 row["ratio_wall" + sfx] = row["wall_full_est"] / pl["wall_full_est"]
     res["lyapunov"] = lyap
+
+    # k = 2, round robin.
+    runs2 = {t: [] for t in LYAP2}
+    for rep in range(REPEATS):
+        log(f"lyapunov k = 2 repeat {rep + 1}/{REPEATS}, load {uptime()}")
+        for tool in LYAP2:
+            try:
+                if tool == "numbalsoda-lsoda":
+                    r = peers.lyap2_numbalsoda(models["chaotic"], p["y0"], init["w2"], p["t0"], L["tt"], L["tm"],
+                                               L["tau"], L["blocks"], L["rtol"], L["atol"], L["ttol"])
+                else:
+                    r = rust("lyap", INIT, tool, L["tt"], L["tm"], L["tau"], L["blocks"], 2)
+                runs2[tool].append(r)
+            except Exception as e:
+                runs2[tool].append({"failed": str(e)[:300]})
+                log("FAILED lyap k=2", tool, str(e)[:200])
+    lyap2 = []
+    for tool, rs in runs2.items():
+        ok = [r for r in rs if "failed" not in r]
+        if not ok:
+            lyap2.append({"tool": tool, "failed": rs[0]["failed"] if rs else "not run"})
+            continue
+        lyap2.append({"tool": tool, "n": len(ok), "exponents": ok[0]["exponents"], "stderrs": ok[0]["stderrs"],
+                      "exponents_all": [r["exponents"] for r in ok], "steps": ok[0]["steps"],
+                      "wall": statistics.median(r["wall"] for r in ok),
+                      "cpu": statistics.median(r["cpu"] for r in ok),
+                      "cpu_all": [r["cpu"] for r in ok]})
+    for base, sfx in (("peel", ""), ("peel-bdf", "_bdf")):
+        pl = next((r for r in lyap2 if r["tool"] == base and "cpu" in r), None)
+        for row in lyap2:
+            if pl and "cpu" in row and row["tool"] != base and not (sfx and row["tool"] in PEEL_TOOLS):
+                row["ratio_cpu" + sfx] = row["cpu"] / pl["cpu"]
+                row["ratio_wall" + sfx] = row["wall"] / pl["wall"]
+    res["lyapunov2"] = lyap2
 
     # Where peel's steps go (untimed diagnostics, rtol 1e-8).
     res["diag"] = {name: rust("diag", INIT, name, 1e-8, SPAN[name]) for name in points}

@@ -122,7 +122,8 @@ def make_numba():
     that one compilation serves every point: njit ``rhs_nb(t, y, p)`` / ``jac_nb(t, y, p)`` for
     SciPy (``args=(p,)``) and cfuncs for numbalsoda, whose ``data`` array is
     ``[nfev counter, p (8), scratch for J (16)]`` (rhs4: state only; rhs8: state + tangent).
-    Returns (rhs_nb, jac_nb, rhs4 address, rhs8 address)."""
+    Returns (rhs_nb, jac_nb, rhs4 address, rhs8 address, rhs12 address): rhs12 carries two tangent
+    columns."""
     import numba as nb
     from numbalsoda import lsoda_sig
 
@@ -220,7 +221,22 @@ def make_numba():
         for i in range(4):
             dz[4 + i] = J[4 * i] * z[4] + J[4 * i + 1] * z[5] + J[4 * i + 2] * z[6] + J[4 * i + 3] * z[7]
 
-    return rhs_nb, jac_nb, rhs4_c.address, rhs8_c.address
+    @nb.cfunc(lsoda_sig, cache=True)
+    def rhs12_c(t, z_, dz_, data_):
+        z = nb.carray(z_, (12,))
+        dz = nb.carray(dz_, (12,))
+        data = nb.carray(data_, (1 + NP + 16,))
+        data[0] += 1.0
+        p = data[1:1 + NP]
+        rhs_core(z[:4], dz[:4], p)
+        J = data[1 + NP:]
+        jac_core(z[:4], J, p)
+        for c in range(2):
+            o = 4 + 4 * c
+            for i in range(4):
+                dz[o + i] = J[4 * i] * z[o] + J[4 * i + 1] * z[o + 1] + J[4 * i + 2] * z[o + 2] + J[4 * i + 3] * z[o + 3]
+
+    return rhs_nb, jac_nb, rhs4_c.address, rhs8_c.address, rhs12_c.address
 
 
 def numbalsoda_data(p):

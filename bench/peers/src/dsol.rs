@@ -122,27 +122,62 @@ pub fn integrate<R: Rhs>(
     (y, work)
 }
 
-/// Result of a leading-exponent run.
+/// Result of a Lyapunov run: the `k` leading exponents and their standard errors.
 #[derive(Debug)]
 pub struct LyapOut {
-    pub lambda: f64,
-    pub stderr: f64,
+    pub lambdas: Vec<f64>,
+    pub stderrs: Vec<f64>,
     pub steps: u64,
     pub attempts: u64,
 }
 
-/// `λ1` from the 8-variable system `x' = f(x)`, `w' = J(x) w`, renormalising `w` every `tau`
-/// (Benettin et al. 1980): `λ1 = Σ log|w(t_k)| / T` over the measured window, with a standard
-/// error from `n_blocks` block means. The Newton matrix of the augmented system needs
-/// `∂(J(x) w)/∂x`, taken here by a forward difference of the analytic `J` (the solvers only
-/// need it approximately; the tangent itself is integrated exactly).
+/// Gram–Schmidt of the `k` columns stored after the state in `y` (modified, in order): the
+/// columns become orthonormal and the logs of the removed norms are returned.
+fn gram_schmidt(y: &mut [f64], k: usize) -> Vec<f64> {
+    let mut logs = Vec::with_capacity(k);
+    for c in 0..k {
+        for p in 0..c {
+            let d: f64 = (0..4).map(|i| y[4 + 4 * c + i] * y[4 + 4 * p + i]).sum();
+            for i in 0..4 {
+                y[4 + 4 * c + i] -= d * y[4 + 4 * p + i];
+            }
+        }
+        let n = (0..4).map(|i| y[4 + 4 * c + i].powi(2)).sum::<f64>().sqrt();
+        for i in 0..4 {
+            y[4 + 4 * c + i] /= n;
+        }
+        logs.push(n.ln());
+    }
+    logs
+}
+
+/// Mean and standard error of `logs` (one row per interval `tau`) from `n_blocks` block means.
+fn block_stats(logs: &[f64], tau: f64, n_blocks: usize) -> (f64, f64) {
+    let per_block = (logs.len() / n_blocks).max(1);
+    let lambda = logs.iter().sum::<f64>() / (logs.len() as f64 * tau);
+    let blocks: Vec<f64> = logs
+        .chunks(per_block)
+        .map(|c| c.iter().sum::<f64>() / (c.len() as f64 * tau))
+        .collect();
+    let nb = blocks.len() as f64;
+    let mean = blocks.iter().sum::<f64>() / nb;
+    let var = blocks.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (nb - 1.0);
+    (lambda, (var / nb).sqrt())
+}
+
+/// The `k` leading exponents from the `4 + 4k`-variable system `x' = f(x)`, `w_c' = J(x) w_c`,
+/// re-orthonormalising the columns every `tau` by Gram–Schmidt (Benettin et al. 1980):
+/// `λ_c = Σ log r_c(t_j) / T` over the measured window, with standard errors from `n_blocks`
+/// block means. The Newton matrix of the augmented system needs `∂(J(x) w)/∂x`, taken here by
+/// a forward difference of the analytic `J` (the solvers only need it approximately; the
+/// tangents themselves are integrated exactly).
 #[allow(clippy::too_many_arguments)]
 pub fn lyapunov<R: Rhs>(
     m: &R,
     tool: &str,
     t0: f64,
     y0: &[f64; 4],
-    w0: &[f64; 4],
+    w0: &[[f64; 4]],
     t_transient: f64,
     t_measure: f64,
     tau: f64,
@@ -151,25 +186,36 @@ pub fn lyapunov<R: Rhs>(
     atol: f64,
     tangent_tol: f64,
 ) -> LyapOut {
-    let mut z0 = [0.0; 8];
+    let k = w0.len();
+    let n = 4 + 4 * k;
+    let mut z0 = vec![0.0; n];
     z0[..4].copy_from_slice(y0);
-    z0[4..].copy_from_slice(w0);
-    let mut atols = [atol; 8];
+    for (c, w) in w0.iter().enumerate() {
+        z0[4 + 4 * c..8 + 4 * c].copy_from_slice(w);
+    }
+    let mut atols = vec![atol; n];
     atols[4..].fill(tangent_tol);
     let mut problem = OdeBuilder::<M>::new()
         .t0(t0)
         .rtol(rtol)
         .atol(atols)
         .rhs_implicit(
-            |z, _p, _t, dz| {
+            move |z, _p, _t, dz| {
                 m.rhs(&z[..4], &mut dz[..4]);
-                matvec(&m.jacobian(&z[..4]), &z[4..], &mut dz[4..]);
+                let j = m.jacobian(&z[..4]);
+                for c in 0..k {
+                    let r = 4 + 4 * c..8 + 4 * c;
+                    matvec(&j, &z[r.clone()], &mut dz[r]);
+                }
             },
-            |z, _p, _t, v, out| {
+            move |z, _p, _t, v, out| {
                 let x = &z[..4];
                 let j = m.jacobian(x);
                 matvec(&j, &v[..4], &mut out[..4]);
-                matvec(&j, &v[4..], &mut out[4..]);
+                for c in 0..k {
+                    let r = 4 + 4 * c..8 + 4 * c;
+                    matvec(&j, &v[r.clone()], &mut out[r]);
+                }
                 let nv = v[..4].iter().map(|a| a * a).sum::<f64>().sqrt();
                 if nv > 0.0 || nv.is_nan() {
                     let nx = x.iter().map(|a| a * a).sum::<f64>().sqrt();
@@ -181,17 +227,20 @@ pub fn lyapunov<R: Rhs>(
                         x[3] + eps * v[3],
                     ];
                     let jp = m.jacobian(&xp);
-                    let mut a = [0.0; 4];
-                    let mut b = [0.0; 4];
-                    matvec(&jp, &z[4..], &mut a);
-                    matvec(&j, &z[4..], &mut b);
-                    for i in 0..4 {
-                        out[4 + i] += (a[i] - b[i]) / eps;
+                    for c in 0..k {
+                        let w = &z[4 + 4 * c..8 + 4 * c];
+                        let mut a = [0.0; 4];
+                        let mut b = [0.0; 4];
+                        matvec(&jp, w, &mut a);
+                        matvec(&j, w, &mut b);
+                        for i in 0..4 {
+                            out[4 + 4 * c + i] += (a[i] - b[i]) / eps;
+                        }
                     }
                 }
             },
         )
-        .init(move |_p, _t, y| y.copy_from_slice(&z0), 8)
+        .init(move |_p, _t, y| y.copy_from_slice(&z0), n)
         .build()
         .unwrap();
     // diffsol stops after 5000 steps by default; everything else stays at its defaults.
@@ -201,36 +250,36 @@ pub fn lyapunov<R: Rhs>(
             let mut s = $solver;
             let n_tr = (t_transient / tau).round() as usize;
             let n_meas = (t_measure / tau).round() as usize;
-            let per_block = (n_meas / n_blocks).max(1);
-            let mut logs = Vec::with_capacity(n_meas);
-            for k in 1..=(n_tr + n_meas) {
-                s.set_stop_time(t0 + k as f64 * tau).unwrap();
+            let mut logs: Vec<Vec<f64>> = vec![Vec::with_capacity(n_meas); k];
+            for j in 1..=(n_tr + n_meas) {
+                s.set_stop_time(t0 + j as f64 * tau).unwrap();
                 while s.step().unwrap() != OdeSolverStopReason::TstopReached {}
-                let y = s.state().y.clone_as_vec();
-                let norm = y[4..].iter().map(|a| a * a).sum::<f64>().sqrt();
-                if k > n_tr {
-                    logs.push(norm.ln());
+                let mut y = s.state().y.clone_as_vec();
+                let l = gram_schmidt(&mut y, k);
+                if j > n_tr {
+                    for c in 0..k {
+                        logs[c].push(l[c]);
+                    }
                 }
-                let dy = s.state().dy.clone_as_vec();
+                // The derivative of the recombined columns is the same recombination of the
+                // old derivatives; diffsol restarts its history from (y, dy) after a change.
+                let f = m.jacobian(&y[..4]);
+                let mut dy = s.state().dy.clone_as_vec();
+                for c in 0..k {
+                    let r = 4 + 4 * c..8 + 4 * c;
+                    matvec(&f, &y[r.clone()], &mut dy[r]);
+                }
                 let st = s.state_mut();
-                for i in 4..8 {
-                    st.y.set_index(i, y[i] / norm);
-                    st.dy.set_index(i, dy[i] / norm);
+                for i in 4..n {
+                    st.y.set_index(i, y[i]);
+                    st.dy.set_index(i, dy[i]);
                 }
             }
-            let t_meas = n_meas as f64 * tau;
-            let lambda = logs.iter().sum::<f64>() / t_meas;
-            let blocks: Vec<f64> = logs
-                .chunks(per_block)
-                .map(|c| c.iter().sum::<f64>() / (c.len() as f64 * tau))
-                .collect();
-            let nb = blocks.len() as f64;
-            let mean = blocks.iter().sum::<f64>() / nb;
-            let var = blocks.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (nb - 1.0);
+            let (lambdas, stderrs) = logs.iter().map(|l| block_stats(l, tau, n_blocks)).unzip();
             let st = s.get_statistics();
             LyapOut {
-                lambda,
-                stderr: (var / nb).sqrt(),
+                lambdas,
+                stderrs,
                 steps: st.number_of_steps as u64,
                 attempts: (st.number_of_steps
                     + st.number_of_error_test_failures

@@ -1,6 +1,6 @@
 //! The Rust side of the peer benchmark: peel's Rodas4 and diffsol's BDF, TR-BDF2 and
-//! ESDIRK34 on the tape model, state only and with one tangent vector (leading Lyapunov
-//! exponent). One measurement per process call; `python/run.py` interleaves the calls and
+//! ESDIRK34 on the tape model, state only and with k = 1 or 2 tangent columns (leading Lyapunov
+//! exponents). One measurement per process call; `python/run.py` interleaves the calls and
 //! collects the JSON each prints on stdout. Timing (wall and process CPU) is inside the call,
 //! around solver construction + integration, so process start-up is excluded.
 //!
@@ -9,7 +9,7 @@
 //! peel-peers reference <init.json> <point> <t_end>  peel at rtol 1e-12 / 1e-13 (+ scales)
 //! peel-peers modelcheck <init.json>                 bench model vs peel-model, rhs and Jacobian
 //! peel-peers run <init.json> <tool> <point> <rtol> <t_end>
-//! peel-peers lyap <init.json> <tool> <t_transient> <t_measure> <tau> <n_blocks>
+//! peel-peers lyap <init.json> <tool> <t_transient> <t_measure> <tau> <n_blocks> [k]
 //! peel-peers diag <init.json> <point> <rtol> <span>  where peel's steps go (not timed)
 //! ```
 //! `tool`: `peel`, `diffsol-bdf`, `diffsol-trbdf2`, `diffsol-esdirk34`, and `diffsol-bdf-peelrhs`
@@ -47,6 +47,9 @@ pub struct Init {
     pub points: Vec<Point>,
     /// Initial tangent vector for the Lyapunov runs (unit length).
     pub w0: [f64; 4],
+    /// The two initial tangent columns of the k = 2 runs (orthonormal; peel's own start).
+    #[serde(default)]
+    pub w2: Vec<[f64; 4]>,
     pub transient: f64,
     pub transient_rtol: f64,
 }
@@ -120,6 +123,7 @@ fn init(out: &str) {
     let init = Init {
         points,
         w0,
+        w2: initial_tangents::<4>(2),
         transient: TRANSIENT,
         transient_rtol: TRANSIENT_RTOL,
     };
@@ -265,7 +269,18 @@ fn run(init: &Init, tool: &str, name: &str, rtol: f64, span: f64) -> serde_json:
         "wall": wall, "cpu": cpu, "y": y, "work": work})
 }
 
-fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) -> serde_json::Value {
+/// The `k` leading exponents at the chaotic point (`k` = 1: λ1; `k` = 2: λ1 and the flow's zero,
+/// both measured).
+#[allow(clippy::too_many_arguments)]
+fn lyap(
+    init: &Init,
+    tool: &str,
+    tt: f64,
+    tm: f64,
+    tau: f64,
+    n_blocks: usize,
+    k: usize,
+) -> serde_json::Value {
     let p = point(init, "chaotic");
     let (rtol, atol, ttol) = (1e-8, 1e-10, 1e-6);
     let (res, wall, cpu) = match tool {
@@ -279,9 +294,9 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
                 let cfg = peel_config(rtol)
                     .with_tangent_tol(ttol, ttol)
                     .with_method(method);
-                // One tangent column, as the peers integrate: λ1 measured, not the exact zero.
+                // The columns the peers integrate: every exponent measured, not the exact zero.
                 let settings = Settings {
-                    k: 1,
+                    k,
                     zero: ZeroMode::Measured,
                     transient: 0.0,
                     tangent_transient: tt,
@@ -294,8 +309,8 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
                 };
                 let sp = spectrum(&model, &cfg, p.t0, p.y0, &settings, None).unwrap();
                 dsol::LyapOut {
-                    lambda: sp.exponents[0],
-                    stderr: sp.stderr[0],
+                    lambdas: sp.exponents[..k].to_vec(),
+                    stderrs: sp.stderr[..k].to_vec(),
                     steps: sp.stats.n_accepted,
                     attempts: sp.stats.n_steps,
                 }
@@ -303,9 +318,13 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
         }
         _ => {
             let tape = p.tape();
+            let w0 = match k {
+                1 => vec![init.w0],
+                _ => initial_tangents::<4>(k),
+            };
             timed(|| {
                 dsol::lyapunov(
-                    &tape, tool, p.t0, &p.y0, &init.w0, tt, tm, tau, n_blocks, rtol, atol, ttol,
+                    &tape, tool, p.t0, &p.y0, &w0, tt, tm, tau, n_blocks, rtol, atol, ttol,
                 )
             })
         }
@@ -313,7 +332,8 @@ fn lyap(init: &Init, tool: &str, tt: f64, tm: f64, tau: f64, n_blocks: usize) ->
     let tau_used = if tool.starts_with("peel") { 0.0 } else { tau };
     json!({"tool": tool, "point": p.name, "rtol": rtol, "atol": atol, "tangent_tol": ttol,
         "tangent_transient": tt, "t_measure": tm, "tau": tau_used, "n_blocks": n_blocks,
-        "wall": wall, "cpu": cpu, "lambda1": res.lambda, "stderr": res.stderr,
+        "wall": wall, "cpu": cpu, "k": k, "lambda1": res.lambdas[0], "stderr": res.stderrs[0],
+        "exponents": res.lambdas, "stderrs": res.stderrs,
         "steps": res.steps, "attempts": res.attempts})
 }
 
@@ -469,6 +489,7 @@ fn main() {
             num(&args, 5),
             num(&args, 6),
             num(&args, 7) as usize,
+            args.get(8).map_or(1, |a| a.parse().expect("k")),
         ),
         "diag" => diag(
             &load(arg(&args, 2)),
