@@ -164,8 +164,11 @@ def markdown(res, groups, targets):
       "the same end-time error.")
     w("")
     key = ["diffsol-bdf", "numbalsoda-lsoda", "scipy-LSODA-py", "scipy-Radau-py"]
-    w("| point | tool | rtol | error | ratio CPU | steps factor | per-step factor |")
-    w("|---|---|---|---|---|---|---|")
+    w("The same against the NDF (`peel-bdf`) in the last three columns.")
+    w("")
+    w("| point | tool | rtol | error | ratio CPU | steps factor | per-step factor | vs NDF: ratio CPU | "
+      "steps factor | per-step factor |")
+    w("|---|---|---|---|---|---|---|---|---|---|")
     for name in names:
         for r in res["work_precision"]:
             if r["point"] != name or r["tool"] not in key or "ratio_cpu" not in r:
@@ -174,8 +177,14 @@ def markdown(res, groups, targets):
             if not steps:
                 continue
             sf = steps / r["peel_steps_at_err"]
+            nd = "| | |"
+            if r.get("peel_steps_at_err_bdf"):
+                sb = steps / r["peel_steps_at_err_bdf"]
+                nd = (f"{r['ratio_cpu_bdf']:.2f}{'*' if r['ratio_extrapolated_bdf'] else ''} | {sb:.2f} | "
+                      f"{r['ratio_cpu_bdf'] / sb:.2f} |")
             w(f"| {POINT_LABEL[name]} | {r['tool']} | {r['rtol']:g} | {g(r['err'])} | "
-              f"{r['ratio_cpu']:.2f}{'*' if r['ratio_extrapolated'] else ''} | {sf:.2f} | {r['ratio_cpu'] / sf:.2f} |")
+              f"{r['ratio_cpu']:.2f}{'*' if r['ratio_extrapolated'] else ''} | {sf:.2f} | {r['ratio_cpu'] / sf:.2f} | "
+              f"{nd}")
     w("")
     L = res["lyap_settings"]
     w(f"### Leading Lyapunov exponent, {POINT_LABEL['chaotic']}")
