@@ -3,6 +3,7 @@
 //! a cycle to the classifier only if that noise is below `section_tol`.
 //!
 //! `cargo run --release -p peel-lyapunov --example section_noise -- I m V p [rtol] [T] [which]`
+//! (`p` = 0: the lag, up to 3000 crossings, at which the last 200 points repeat best)
 //! integrates `T` s (default 400) from the fixed point with v raised 1% (the classifier's
 //! `fixed_point` start), at `rtol` (default 1e-8, atol = rtol·1e-2), on Rodas4 and the NDF
 //! (`which` = `rodas`, `ndf` or `both`, the default). It collects the upward crossings of
@@ -85,16 +86,39 @@ fn collect<S: StepView<4>>(
     }
 }
 
-fn report(name: &str, pts: &[[f64; 3]], p: usize) {
+/// The lag up to `max_lag` at which the last 200 points lie closest to their predecessors
+/// (the largest scaled distance over the 200 and the components, minimised).
+fn best_lag(pts: &[[f64; 3]], max_lag: usize) -> usize {
     let n = pts.len();
-    assert!(n > 200 + p, "{name}: only {n} crossings");
-    // The classifier's scales (`Section::scales`): magnitudes with floors.
+    let sc = scales(&pts[n - 200..]);
+    let worst = |p: usize| {
+        (n - 200..n)
+            .flat_map(|i| (0..3).map(move |c| (i, c)))
+            .map(|(i, c)| (pts[i][c] - pts[i - p][c]).abs() / sc[c])
+            .fold(0.0, f64::max)
+    };
+    (1..=max_lag.min(n - 200))
+        .min_by(|&a, &b| worst(a).total_cmp(&worst(b)))
+        .expect("a lag")
+}
+
+/// The classifier's scales (`Section::scales`): magnitudes with floors.
+fn scales(pts: &[[f64; 3]]) -> [f64; 3] {
     let mut sc = [1e-3, 1e-3, 1e-6];
-    for q in &pts[n - 200..] {
+    for q in pts {
         for c in 0..3 {
             sc[c] = f64::max(sc[c], q[c].abs());
         }
     }
+    sc
+}
+
+fn report(name: &str, pts: &[[f64; 3]], p: usize) {
+    let n = pts.len();
+    // p = 0: the best lag up to 3000 crossings.
+    let p = if p == 0 { best_lag(pts, 3000) } else { p };
+    assert!(n > 200 + p, "{name}: only {n} crossings");
+    let sc = scales(&pts[n - 200..]);
     let dist = |i: usize| -> [f64; 3] {
         std::array::from_fn(|c| (pts[i][c] - pts[i - p][c]).abs() / sc[c])
     };
