@@ -93,13 +93,17 @@ fn best_lag(pts: &[[f64; 3]], max_lag: usize) -> usize {
     let sc = scales(&pts[n - 200..]);
     let worst = |p: usize| {
         (n - 200..n)
-            .flat_map(|i| (0..3).map(move |c| (i, c)))
-            .map(|(i, c)| (pts[i][c] - pts[i - p][c]).abs() / sc[c])
+            .flat_map(|i| lag_distance(pts, &sc, i, p))
             .fold(0.0, f64::max)
     };
     (1..=max_lag.min(n - 200))
         .min_by(|&a, &b| worst(a).total_cmp(&worst(b)))
         .expect("a lag")
+}
+
+/// `|x_i − x_{i−p}|` per component, on the scales `sc`.
+fn lag_distance(pts: &[[f64; 3]], sc: &[f64; 3], i: usize, p: usize) -> [f64; 3] {
+    std::array::from_fn(|c| (pts[i][c] - pts[i - p][c]).abs() / sc[c])
 }
 
 /// The classifier's scales (`Section::scales`): magnitudes with floors.
@@ -119,9 +123,7 @@ fn report(name: &str, pts: &[[f64; 3]], p: usize) {
     let p = if p == 0 { best_lag(pts, 3000) } else { p };
     assert!(n > 200 + p, "{name}: only {n} crossings");
     let sc = scales(&pts[n - 200..]);
-    let dist = |i: usize| -> [f64; 3] {
-        std::array::from_fn(|c| (pts[i][c] - pts[i - p][c]).abs() / sc[c])
-    };
+    let dist = |i: usize| lag_distance(pts, &sc, i, p);
     let blocks: Vec<String> = (p..n)
         .step_by(8000)
         .map(|b| {
