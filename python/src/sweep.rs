@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use peel::cli::{FakeArgs, SweepArgs};
-use peel_sweep::runner::{run_until, RunOptions};
+use peel_sweep::{RunOptions, Runner};
 use peel_sweep::store::{read_points, POINTS_FILE, SWEEP_FILE};
 use peel_sweep::table::{columns, Values};
 use peel_sweep::{Progress, SweepDefinition};
@@ -62,7 +62,6 @@ pub fn sweep(
         py,
         progress.as_ref(),
         move |cancel: Cancel, report: Reporter<_>| -> Result<String, Failure> {
-            let settings = def.classifier.clone();
             let on_progress = |p: &Progress<'_>| {
                 report.send(
                     serde_json::json!({
@@ -72,13 +71,11 @@ pub fn sweep(
                     .to_string(),
                 )
             };
-            let summary = run_until(
-                &def,
-                &opts,
-                |p| peel_sweep::classify(p, &settings),
-                on_progress,
-                cancel.flag(),
-            )?;
+            // The tape model's classifier, seeded along a continuation's lines.
+            let summary = Runner::new(&def, opts.clone())
+                .cancel(cancel.flag())
+                .progress(on_progress)
+                .run()?;
             if opts.shard.is_none() {
                 peel_figures::diagram::draw_dir(&opts.out_dir)?;
             }

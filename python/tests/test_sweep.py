@@ -128,3 +128,25 @@ def test_parquet_metadata_holds_the_sweep_and_version(swept):
     schema = pq.read_schema(out / "points.parquet")
     assert str(schema.field("exponents").type) == "list<item: double>"
     assert str(schema.field("stats.n_steps").type) == "int64"
+
+
+# A continuation line of stable points (V = 6, above the Hopf window: cheap): each point's
+# up leg starts from its lower neighbour's final state, and the record says so.
+LINE = {
+    "name": "py-line",
+    "axes": {"inertia": [1e-2], "mass": [1e-3, 1e-2, 0.1], "velocity": [6]},
+    "continuation": {"axis": "mass"},
+    "classifier": {"lyap_max_s": 200},
+}
+
+
+def test_a_continuation_sweep_carries_the_seeds(tmp_path):
+    out = tmp_path / "line"
+    peel.sweep(LINE, out=out, threads=2)
+    rows = jsonl(out / "points.jsonl")
+    assert [r["mass"] for r in rows] == [1e-3, 1e-2, 0.1]
+    assert rows[0]["seeds"]["up"] is None
+    for below, r in zip(rows, rows[1:]):
+        assert r["seeds"]["up"] == below["final_state"]
+    assert all(r["seeds"]["down"] is not None for r in rows[:-1])
+    assert rows[-1]["seeds"]["down"] is None

@@ -10,7 +10,7 @@ use peel_sweep::shard::{self, MAX_SHARDS};
 use peel_sweep::store::{self, POINTS_FILE, SUMMARY_FILE, SWEEP_FILE};
 use peel_sweep::{SweepDefinition, SweepError};
 
-use super::fake::Fake;
+use super::fake;
 use super::submit::{refine_submit_text, submit, submit_script_text};
 use crate::cli::{MergeArgs, SlurmArgs};
 use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelStyle};
@@ -320,8 +320,8 @@ pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
     let merge_script = slurm_dir.join("merge.sbatch");
     let submit_script = slurm_dir.join("submit.sh");
     let q = |p: &Path| sh_quote(&p.to_string_lossy());
-    let fake = Fake::of_flags(&a.fake)?
-        .map(|f| f.flags())
+    let fake = fake::of_flags(&a.fake)?
+        .map(|f| fake::flags(&f))
         .unwrap_or_default();
     let last = n - 1;
     // A refined sweep runs one array per level, each after the one before has succeeded:

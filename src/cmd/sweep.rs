@@ -13,16 +13,15 @@ use indicatif::{ProgressBar, ProgressStyle};
 use peel_figures::diagram;
 use peel_model::Params;
 use peel_sweep::refine::{RefineSummary, Stop};
-use peel_sweep::runner::{self, RunOptions};
 use peel_sweep::store;
+use peel_sweep::testing::Synthetic;
 use peel_sweep::{
-    Class, ClassifierSettings, ClassifyError, ExponentKind, PointResult, Progress, Shard,
-    SweepDefinition, SweepSummary,
+    Class, Classifier, ExponentKind, PointResult, Progress, RunOptions, Runner, Shard,
+    SweepDefinition, SweepSummary, TapeClassifier,
 };
-use rayon::prelude::*;
 use serde::Deserialize;
 
-use super::fake::Fake;
+use super::fake;
 use crate::cli::{classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
 use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelStyle};
 
@@ -30,13 +29,11 @@ use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelS
 const QUICK_SWEEP: &str = include_str!("../../sweeps/quick.json");
 const QUICK_SWEEP_NAME: &str = "sweeps/quick.json (built in)";
 
-fn classify_fn<'a>(
-    settings: &'a ClassifierSettings,
-    fake: Option<Fake>,
-) -> impl Fn(&Params) -> PointResult + Sync + 'a {
-    move |p: &Params| match fake {
-        Some(f) => f.classify(p, settings),
-        None => peel_sweep::classify(p, settings),
+/// The classifier of a run: the tape model's, or the hidden flags' synthetic one.
+fn classifier(fake: &Option<Synthetic>) -> &dyn Classifier {
+    match fake {
+        Some(f) => f,
+        None => &TapeClassifier,
     }
 }
 
@@ -142,7 +139,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             _ => {}
         }
     }
-    let fake = Fake::of_flags(&a.fake)?;
+    let fake = fake::of_flags(&a.fake)?;
     let out_dir = a.out.clone().unwrap_or_else(|| def.default_output());
     let opts = RunOptions {
         out_dir: out_dir.clone(),
@@ -248,7 +245,10 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             }
         }
     };
-    let result = runner::run_with(&def, &opts, classify_fn(&def.classifier, fake), progress);
+    let result = Runner::new(&def, opts)
+        .classifier(classifier(&fake))
+        .progress(progress)
+        .run();
     if let Some(pb) = &bar {
         pb.finish_and_clear();
     }
@@ -369,42 +369,26 @@ pub fn check(a: CheckArgs) -> Result<ExitCode> {
     }
     let settings = classifier_settings(a.settings.as_deref())?;
     let threads = threads(a.threads)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .stack_size(16 << 20)
-        .build()?;
-    let fake = a.fake_classify_ms.map(|ms| Fake { ms, circle: None });
-    let f = classify_fn(&settings, fake);
-    let done = Mutex::new(0usize);
-    let n = params.len();
+    let fake = a.fake_classify_ms.map(|ms| Synthetic {
+        sleep_ms: ms,
+        circle: None,
+    });
     eprintln!(
-        "peel check: classifying {n} known points from {}",
+        "peel check: classifying {} known points from {}",
+        params.len(),
         path.display()
     );
-    let results: Vec<PointResult> = pool.install(|| {
-        params
-            .par_iter()
-            .with_max_len(1)
-            .map(|p| {
-                let start = Instant::now();
-                let mut r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(p)))
-                    .unwrap_or_else(|payload| {
-                        runner::failed_record(p, &settings, ClassifyError::from_panic(&*payload))
-                    });
-                r.wall_s = start.elapsed().as_secs_f64();
-                let mut d = done.lock().unwrap_or_else(|e| e.into_inner());
-                *d += 1;
-                eprintln!(
-                    "peel check: [{}/{n}] {}: {} ({:.1} s)",
-                    *d,
-                    point_label(p.inertia, p.mass, p.velocity, LabelStyle::Exact),
-                    r.class,
-                    r.wall_s
-                );
-                r
-            })
-            .collect()
-    });
+    let progress = |done: usize, n: usize, r: &PointResult| {
+        eprintln!(
+            "peel check: [{done}/{n}] {}: {} ({:.1} s)",
+            point_label(r.inertia, r.mass, r.velocity, LabelStyle::Exact),
+            r.class,
+            r.wall_s
+        )
+    };
+    let results =
+        peel_sweep::classify_list(&params, &settings, classifier(&fake), threads, &progress)
+            .map_err(sweep_err)?;
     let mut mismatches = 0;
     for (k, r) in known.iter().zip(&results) {
         let ok = r.class == k.expected;

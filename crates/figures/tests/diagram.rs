@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 use peel_figures::diagram;
 use peel_model::Params;
 use peel_sweep::store::POINTS_FILE;
+use peel_sweep::testing::ignoring_seed;
 use peel_sweep::{
-    run_with, Class, ClassifierSettings, PointResult, Progress, RunOptions, SweepDefinition,
+    Class, ClassifierSettings, PointResult, Progress, RunOptions, Runner, SweepDefinition,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -64,7 +65,11 @@ fn diagram_redraws_from_points() {
         shard: None,
         level: None,
     };
-    run_with(&def, &opts, fake, |_: &Progress<'_>| {}).unwrap();
+    Runner::new(&def, opts)
+        .classifier(&ignoring_seed(fake))
+        .progress(|_: &Progress<'_>| {})
+        .run()
+        .unwrap();
     // A torn last line is skipped by the reader of the diagram, not an error.
     let mut text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
     text.push_str("{\"inertia\":1e-");

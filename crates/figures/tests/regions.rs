@@ -13,8 +13,9 @@ use peel_model::Params;
 use peel_sweep::refine::Lattice;
 use peel_sweep::runner::failed_record;
 use peel_sweep::store::{read_points, POINTS_FILE};
+use peel_sweep::testing::ignoring_seed;
 use peel_sweep::{
-    run_with, Class, ClassifierSettings, ClassifyError, PointResult, Progress, RunOptions,
+    Class, ClassifierSettings, ClassifyError, PointResult, Progress, RunOptions, Runner,
     SweepDefinition,
 };
 
@@ -69,7 +70,11 @@ fn definition(refine: &str) -> SweepDefinition {
 const REFINE: &str = r#", "refine": {"axes": ["inertia", "mass"], "levels": 4}"#;
 
 fn run(def: &SweepDefinition, dir: &Path) -> Vec<PointResult> {
-    run_with(def, &RunOptions::new(dir), circle, |_: &Progress<'_>| {}).unwrap();
+    Runner::new(def, RunOptions::new(dir))
+        .classifier(&ignoring_seed(circle))
+        .progress(|_: &Progress<'_>| {})
+        .run()
+        .unwrap();
     read_points(&dir.join(POINTS_FILE)).unwrap()
 }
 

@@ -6,7 +6,7 @@
 //! The work is a sweep definition (default `sweeps/bench-threads.json`: 12 points at
 //! m = 1e-2 and 0.1, a few seconds to a minute each, periodic and chaotic, so that the two
 //! threads have comparable loads; `PEEL_SWEEP_BENCH_FILE` to change it), run with the real
-//! classifier through [`peel_sweep::runner::run`] into a fresh directory each time. The
+//! classifier through [`peel_sweep::Runner`] into a fresh directory each time. The
 //! thread counts alternate (1, 2, then 2, 1, …) over `PEEL_SWEEP_BENCH_REPEATS` (default 3)
 //! repeats, so that a change in the machine's load hits both alike; the speed-up is the
 //! ratio of the medians. Each run's sorted `points.jsonl`, timing aside, must equal the
@@ -21,9 +21,9 @@
 //! thread count.
 
 use cpu_time::ProcessTime;
-use peel_sweep::runner::{self, RunOptions};
 use peel_sweep::store;
 use peel_sweep::{Class, PointResult, SweepDefinition};
+use peel_sweep::{RunOptions, Runner};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -85,7 +85,7 @@ fn run_once(def: &SweepDefinition, threads: usize, dir: &Path) -> Run {
     let steal0 = steal_s();
     let cpu0 = ProcessTime::now();
     let t0 = Instant::now();
-    runner::run(def, &opts, |_| {}).expect("the sweep runs");
+    Runner::new(def, opts).run().expect("the sweep runs");
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu0.elapsed().as_secs_f64();
     let steal = steal_s() - steal0;

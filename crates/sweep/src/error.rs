@@ -106,7 +106,7 @@ pub enum SweepError {
     /// A results directory has no points to summarise.
     #[error("{}: no points", path.display())]
     NoPoints { path: PathBuf },
-    /// The run was stopped on request ([`crate::runner::run_until`]) with `done` of `total`
+    /// The run was stopped on request ([`crate::Runner::cancel`]) with `done` of `total`
     /// points recorded in the points file at `path`: rerunning resumes it.
     #[error(
         "{}: interrupted with {done} of {total} points done; rerun to resume",

@@ -23,7 +23,8 @@ use parquet::basic::Compression;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 
-use crate::store::{write_atomic, SWEEP_FILE};
+use crate::jsonl::write_atomic;
+use crate::store::SWEEP_FILE;
 use crate::table::{columns, Column, Values};
 use crate::{PointResult, SweepError};
 

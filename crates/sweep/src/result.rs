@@ -68,6 +68,11 @@ pub struct PointResult {
     /// the next point of a continuation.
     #[serde(default)]
     pub final_state: Option<[f64; 4]>,
+    /// In a continuation sweep, the states the point's two legs started from: its lower
+    /// neighbour's final state on the up leg, its upper neighbour's on the down leg (absent
+    /// at a line's ends, and outside continuations).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<Seeds>,
     /// What each stage of the classifier found and how it decided.
     #[serde(default)]
     pub evidence: Evidence,
@@ -99,6 +104,7 @@ impl PointResult {
             measured_rtol: None,
             attractors: vec![],
             final_state: None,
+            seeds: None,
             evidence: Evidence::default(),
             stats: Stats::default(),
             wall_s: 0.0,
@@ -116,6 +122,16 @@ impl PointResult {
             ..self.clone()
         }
     }
+}
+
+/// The seeds of a continuation point's legs ([`PointResult::seeds`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Seeds {
+    /// The up leg's seed: the lower neighbour's final state.
+    pub up: Option<[f64; 4]>,
+    /// The down leg's seed: the upper neighbour's final state on the down leg (the top
+    /// point's on the up leg, for the point below the top).
+    pub down: Option<[f64; 4]>,
 }
 
 /// One attractor of a point: its class and exponents, the starts that reached it and its

@@ -34,7 +34,8 @@ use std::path::Path;
 use peel_model::Params;
 use serde::{Deserialize, Serialize};
 
-use crate::store::{read_json_file, write_atomic};
+use crate::jsonl::write_atomic;
+use crate::store::read_json_file;
 use crate::{SweepDefinition, SweepError};
 
 /// Shard `index` of `count` (0-based), written `I/N`.

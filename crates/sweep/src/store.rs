@@ -29,14 +29,14 @@
 //! new one, never half of either.
 
 use std::collections::HashMap;
-use std::fs::{File, OpenOptions};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use peel_model::Params;
 use serde::{Deserialize, Serialize};
 
 use crate::fields::{one_line, read_text};
+use crate::jsonl::{self, write_atomic, write_new_file, Appender};
+use crate::key::PointKey;
 use crate::{PointResult, SweepDefinition, SweepError, SweepSummary};
 
 /// File names inside an output directory.
@@ -124,21 +124,6 @@ pub(crate) fn check_out_dir(
     Ok(())
 }
 
-/// Moves `dir` aside to `<dir>.old-N` (the first N free) and returns where it went.
-pub(crate) fn move_aside(dir: &Path) -> Result<PathBuf, SweepError> {
-    let base = dir
-        .as_os_str()
-        .to_string_lossy()
-        .trim_end_matches('/')
-        .to_string();
-    let aside = (1..)
-        .map(|n| PathBuf::from(format!("{base}.old-{n}")))
-        .find(|p| !p.exists())
-        .expect("some name is free");
-    std::fs::rename(dir, &aside).map_err(|e| SweepError::io("move aside", dir, e))?;
-    Ok(aside)
-}
-
 /// Makes sure `dir/sweep.json` describes `def`: creates it if absent, atomically even
 /// against other processes creating it at the same moment (a temporary file hard-linked
 /// into place, which fails if the file exists), and accepts an existing file only with the
@@ -184,74 +169,6 @@ pub(crate) fn ensure_sweep_file(
     }
 }
 
-/// The records of a points file, and what was found at its end.
-#[derive(Debug, Default)]
-struct Loaded {
-    points: Vec<PointResult>,
-    /// Bytes of the file up to the end of the last good record.
-    good_len: u64,
-    /// A torn (unreadable, unterminated or last) line followed the good records.
-    torn: bool,
-    /// The last good record had no newline after it.
-    needs_newline: bool,
-}
-
-/// One line of a points file: where it ends, where the next starts, whether a newline
-/// ends it.
-fn next_line(bytes: &[u8], pos: usize) -> (usize, usize, bool) {
-    match bytes[pos..].iter().position(|&b| b == b'\n') {
-        Some(k) => (pos + k, pos + k + 1, true),
-        None => (bytes.len(), bytes.len(), false),
-    }
-}
-
-fn load_points(path: &Path) -> Result<Loaded, SweepError> {
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Loaded::default()),
-        Err(e) => return Err(SweepError::io("read", path, e)),
-    };
-    let mut out = Loaded::default();
-    let mut pos = 0usize;
-    let mut line_no = 0usize;
-    while pos < bytes.len() {
-        line_no += 1;
-        let (end, next, terminated) = next_line(&bytes, pos);
-        let line = &bytes[pos..end];
-        if line.iter().all(|b| b.is_ascii_whitespace()) {
-            if terminated {
-                out.good_len = next as u64;
-            }
-        } else {
-            match serde_json::from_slice::<PointResult>(line) {
-                Ok(p) => {
-                    out.points.push(p);
-                    out.good_len = next as u64;
-                    out.needs_newline = !terminated;
-                }
-                // A run killed while writing its last line; the point is recomputed.
-                Err(_) if next >= bytes.len() => {
-                    out.torn = true;
-                    out.needs_newline = false;
-                    return Ok(out);
-                }
-                Err(e) => {
-                    return Err(SweepError::Corrupt {
-                        path: path.to_path_buf(),
-                        line: line_no,
-                        message: format!(
-                            "unreadable record ({}); only a torn last line is tolerated",
-                            one_line(&e.to_string())
-                        ),
-                    })
-                }
-            }
-        }
-        pos = next;
-    }
-    Ok(out)
-}
-
 /// Reads the records of a `points.jsonl` without changing it; a torn last line is skipped.
 pub fn read_points(path: &Path) -> Result<Vec<PointResult>, SweepError> {
     if !path.exists() {
@@ -260,19 +177,18 @@ pub fn read_points(path: &Path) -> Result<Vec<PointResult>, SweepError> {
             cause: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
         });
     }
-    Ok(load_points(path)?.points)
+    Ok(jsonl::load::<PointResult>(path)?.records)
 }
 
 /// [`read_points`], and whether a torn last line was skipped.
 pub fn read_points_checked(path: &Path) -> Result<(Vec<PointResult>, bool), SweepError> {
-    let loaded = load_points(path)?;
-    Ok((loaded.points, loaded.torn))
+    let loaded = jsonl::load::<PointResult>(path)?;
+    Ok((loaded.records, loaded.torn))
 }
 
-/// The points of a sweep by the bits of (velocity, inertia, mass), for matching the
-/// records read back to them.
+/// The points of a sweep by their keys, for matching the records read back to them.
 #[derive(Debug)]
-pub(crate) struct PointIndex(HashMap<(u64, u64, u64), usize>);
+pub(crate) struct PointIndex(HashMap<PointKey, usize>);
 
 impl PointIndex {
     pub(crate) fn new(points: &[Params]) -> PointIndex {
@@ -280,20 +196,14 @@ impl PointIndex {
             points
                 .iter()
                 .enumerate()
-                .map(|(i, p)| {
-                    (
-                        (p.velocity.to_bits(), p.inertia.to_bits(), p.mass.to_bits()),
-                        i,
-                    )
-                })
+                .map(|(i, p)| (PointKey::of(p), i))
                 .collect(),
         )
     }
 
     /// The position of `r`'s point among the sweep's points.
     pub(crate) fn of(&self, r: &PointResult) -> Option<usize> {
-        let key = (r.velocity.to_bits(), r.inertia.to_bits(), r.mass.to_bits());
-        self.0.get(&key).copied()
+        self.0.get(&PointKey::of_record(r)).copied()
     }
 }
 
@@ -319,18 +229,18 @@ pub(crate) struct Resumed {
     pub done: Vec<bool>,
     /// Whether a torn last line was cut off.
     pub torn: bool,
-    pub appender: PointsAppender,
+    pub appender: Appender,
 }
 
 /// Loads the finished points of `points` from the points file at `path` and opens it for
 /// appending the others (cutting off a torn last line). `whose` names the sweep or shard
 /// in the error for a record of another point.
 pub(crate) fn resume(path: &Path, points: &[Params], whose: &str) -> Result<Resumed, SweepError> {
-    let loaded = load_points(path)?;
+    let mut loaded = jsonl::load::<PointResult>(path)?;
     let index = PointIndex::new(points);
     let mut done = vec![false; points.len()];
     let mut results = Vec::with_capacity(points.len());
-    for (line, r) in loaded.points.into_iter().enumerate() {
+    for (line, r) in std::mem::take(&mut loaded.records).into_iter().enumerate() {
         let i = index
             .of(&r)
             .ok_or_else(|| foreign_record(path, line + 1, &r, whose))?;
@@ -340,109 +250,12 @@ pub(crate) fn resume(path: &Path, points: &[Params], whose: &str) -> Result<Resu
             results.push(r);
         }
     }
-    let appender = PointsAppender::open(
-        path,
-        loaded.torn.then_some(loaded.good_len),
-        loaded.needs_newline,
-    )?;
     Ok(Resumed {
         results,
         done,
         torn: loaded.torn,
-        appender,
+        appender: Appender::open(path, &loaded)?,
     })
-}
-
-/// Appends records to a points file, one `write` and flush per record.
-///
-/// A failed append (a full disk) cuts the file back to its last whole record and refuses
-/// every later one, so that a record written after a half-written one can never turn the
-/// half line into an unreadable middle line: the file stays resumable.
-#[derive(Debug)]
-pub(crate) struct PointsAppender {
-    file: File,
-    path: PathBuf,
-    /// The length of the file up to its last whole record.
-    len: u64,
-    failed: bool,
-}
-
-impl PointsAppender {
-    /// Opens `path` for appending, first cutting it to `cut_to` bytes (a torn last line)
-    /// or ending its last record with the newline it lacks.
-    fn open(path: &Path, cut_to: Option<u64>, needs_newline: bool) -> Result<Self, SweepError> {
-        let mut file = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(path)
-            .map_err(|e| SweepError::io("open", path, e))?;
-        if let Some(len) = cut_to {
-            file.set_len(len)
-                .map_err(|e| SweepError::io("truncate the torn last line of", path, e))?;
-        }
-        if needs_newline {
-            file.write_all(b"\n")
-                .map_err(|e| SweepError::io("write", path, e))?;
-        }
-        let len = file
-            .metadata()
-            .map_err(|e| SweepError::io("read the length of", path, e))?
-            .len();
-        Ok(PointsAppender {
-            file,
-            path: path.to_path_buf(),
-            len,
-            failed: false,
-        })
-    }
-
-    pub(crate) fn path(&self) -> &Path {
-        &self.path
-    }
-
-    /// Appends one record line (from [`record_line`]). After a failure nothing more is
-    /// written: the error says so, and the first failure is the one to report.
-    pub(crate) fn append(&mut self, line: &str) -> Result<(), SweepError> {
-        if self.failed {
-            return Err(SweepError::io(
-                "append to",
-                &self.path,
-                std::io::Error::other("an earlier append failed"),
-            ));
-        }
-        match self
-            .file
-            .write_all(line.as_bytes())
-            .and_then(|_| self.file.flush())
-        {
-            Ok(()) => {
-                self.len += line.len() as u64;
-                Ok(())
-            }
-            Err(e) => {
-                self.failed = true;
-                // Best effort: if even this fails, the torn line is the last one, which a
-                // resume cuts off.
-                let _ = self.file.set_len(self.len);
-                Err(SweepError::io("append to", &self.path, e))
-            }
-        }
-    }
-
-    /// Syncs the appended records to the disk.
-    pub(crate) fn finish(self) -> Result<(), SweepError> {
-        self.file
-            .sync_data()
-            .map_err(|e| SweepError::io("sync", &self.path, e))
-    }
-}
-
-/// One record as a line of a points file (with its newline).
-pub(crate) fn record_line(r: &PointResult, path: &Path) -> Result<String, SweepError> {
-    let mut s = serde_json::to_string(r)
-        .map_err(|e| SweepError::io("serialise a record for", path, std::io::Error::other(e)))?;
-    s.push('\n');
-    Ok(s)
 }
 
 /// Sorts by (velocity, inertia, mass), the order of [`SweepDefinition::points`].
@@ -460,16 +273,12 @@ pub fn sort_points(points: &mut [PointResult]) {
 /// `.gitignore`'s `/results/*/points.*.jsonl.tmp`). The bytes depend only on the results.
 pub fn write_sorted_points(path: &Path, results: &mut [PointResult]) -> Result<(), SweepError> {
     sort_points(results);
-    let mut text = String::with_capacity(results.len() * 600);
-    for r in results.iter() {
-        text.push_str(&record_line(r, path)?);
-    }
     let stem = path
         .file_name()
         .and_then(|n| n.to_str())
         .and_then(|n| n.strip_suffix(".jsonl"))
         .unwrap_or("points");
-    write_atomic(path, &format!("{stem}.sorted.jsonl.tmp"), text.as_bytes())
+    jsonl::rewrite(path, &format!("{stem}.sorted.jsonl.tmp"), results)
 }
 
 /// Writes `summary.json` into `dir`.
@@ -477,31 +286,4 @@ pub fn write_summary(dir: &Path, summary: &SweepSummary) -> Result<(), SweepErro
     let mut text = serde_json::to_string_pretty(summary).expect("serialisable");
     text.push('\n');
     write_atomic(&dir.join(SUMMARY_FILE), "summary.json.tmp", text.as_bytes())
-}
-
-/// Creates `path` with `bytes`, synced to the disk; on failure (a full disk) removes what
-/// it created, so that no partial temporary file is left behind.
-fn write_new_file(path: &Path, bytes: &[u8]) -> Result<(), SweepError> {
-    let mut f = File::create(path).map_err(|e| SweepError::io("create", path, e))?;
-    let written = f
-        .write_all(bytes)
-        .map_err(|e| SweepError::io("write", path, e))
-        .and_then(|()| f.sync_all().map_err(|e| SweepError::io("sync", path, e)));
-    if written.is_err() {
-        drop(f);
-        let _ = std::fs::remove_file(path);
-    }
-    written
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename;
-/// on failure neither the temporary file nor a changed `path` is left behind.
-pub(crate) fn write_atomic(path: &Path, tmp_name: &str, bytes: &[u8]) -> Result<(), SweepError> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let tmp = dir.join(tmp_name);
-    write_new_file(&tmp, bytes)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        SweepError::io("rename into place", path, e)
-    })
 }

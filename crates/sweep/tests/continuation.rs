@@ -13,7 +13,7 @@ use peel_model::Params;
 use peel_sweep::classify::{Fingerprint, StartKind};
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE};
 use peel_sweep::{
-    run_seeded, Attractor, Class, ClassifierSettings, PointResult, RunOptions, SweepDefinition,
+    Attractor, Class, ClassifierSettings, PointResult, RunOptions, Runner, SweepDefinition,
 };
 
 const FOLD: f64 = -0.5;
@@ -96,7 +96,11 @@ fn up_and_down_legs_disagree_on_the_hysteresis_interval() {
         calls.fetch_add(1, Ordering::Relaxed);
         bautin(p, s, seed)
     };
-    let summary = run_seeded(&def, &opts(&dir, 2), &counted, |_: &_| {}).unwrap();
+    let summary = Runner::new(&def, opts(&dir, 2))
+        .classifier(&counted)
+        .progress(|_: &_| {})
+        .run()
+        .unwrap();
     // Each line: 20 points up, 19 down (the top's down record is the up leg's).
     assert_eq!(calls.load(Ordering::Relaxed), 2 * (20 + 19));
     let points = read_points(&dir.join(POINTS_FILE)).unwrap();
@@ -133,7 +137,11 @@ fn up_and_down_legs_disagree_on_the_hysteresis_interval() {
     assert_eq!(again.continuation, def.continuation);
     // The same file with one thread, and after a kill that left half the points.
     let one = tmp("one");
-    run_seeded(&def, &opts(&one, 1), &bautin, |_: &_| {}).unwrap();
+    Runner::new(&def, opts(&one, 1))
+        .classifier(&bautin)
+        .progress(|_: &_| {})
+        .run()
+        .unwrap();
     let text = |d: &Path| {
         read_points(&d.join(POINTS_FILE))
             .unwrap()
@@ -152,7 +160,11 @@ fn up_and_down_legs_disagree_on_the_hysteresis_interval() {
     let all = fs::read_to_string(&file).unwrap();
     let half: Vec<&str> = all.lines().take(25).collect();
     fs::write(&file, half.join("\n") + "\n").unwrap();
-    run_seeded(&def, &opts(&dir, 2), &bautin, |_: &_| {}).unwrap();
+    Runner::new(&def, opts(&dir, 2))
+        .classifier(&bautin)
+        .progress(|_: &_| {})
+        .run()
+        .unwrap();
     assert_eq!(text(&dir), text(&one));
 }
 

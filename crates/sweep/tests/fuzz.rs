@@ -11,9 +11,10 @@ use std::sync::OnceLock;
 
 use peel_model::Params;
 use peel_sweep::store::{read_points, read_sweep_file};
+use peel_sweep::testing::ignoring_seed;
 use peel_sweep::{
-    merge, run_with, shard, Class, ClassifierSettings, ClassifyError, PointResult, Progress,
-    RunOptions, Shard, SweepDefinition, SweepError,
+    merge, shard, Class, ClassifierSettings, ClassifyError, PointResult, Progress, RunOptions,
+    Runner, Shard, SweepDefinition, SweepError,
 };
 use proptest::prelude::*;
 use serde_json::Value;
@@ -285,10 +286,18 @@ fn valid() -> &'static Valid {
         let base = Path::new(env!("CARGO_TARGET_TMPDIR")).join("sweep-fuzz-valid");
         let _ = fs::remove_dir_all(&base);
         let (single, sharded) = (base.join("single"), base.join("sharded"));
-        run_with(&def(), &opts(&single, None), fake, quiet).unwrap();
+        Runner::new(&def(), opts(&single, None))
+            .classifier(&ignoring_seed(fake))
+            .progress(quiet)
+            .run()
+            .unwrap();
         for i in 0..2 {
             let s = Some(Shard::new(i, 2).unwrap());
-            run_with(&def(), &opts(&sharded, s), fake, quiet).unwrap();
+            Runner::new(&def(), opts(&sharded, s))
+                .classifier(&ignoring_seed(fake))
+                .progress(quiet)
+                .run()
+                .unwrap();
         }
         Valid { single, sharded }
     })
@@ -386,7 +395,7 @@ proptest! {
         if let Err(e) = read_points(&path) {
             check(&e, &[&path])?;
         }
-        if let Err(e) = run_with(&def(), &opts(&dir, None), fake, quiet) {
+        if let Err(e) = Runner::new(&def(), opts(&dir, None)).classifier(&ignoring_seed(fake)).progress(quiet).run() {
             check(&e, &[&path])?;
         }
     }
@@ -400,7 +409,7 @@ proptest! {
         if let Err(e) = shard::existing_shard_counts(&dir, &def()) {
             check(&e, &names)?;
         }
-        if let Err(e) = run_with(&def(), &opts(&dir, Some(Shard::new(0, 2).unwrap())), fake, quiet) {
+        if let Err(e) = Runner::new(&def(), opts(&dir, Some(Shard::new(0, 2).unwrap()))).classifier(&ignoring_seed(fake)).progress(quiet).run() {
             check(&e, &names)?;
         }
         if let Err(e) = merge(&dir) {
@@ -420,7 +429,7 @@ proptest! {
             check(&e, &[&path])?;
         }
         // A run into the directory names it (a different or unreadable sweep.json).
-        if let Err(e) = run_with(&def(), &opts(&dir, None), fake, quiet) {
+        if let Err(e) = Runner::new(&def(), opts(&dir, None)).classifier(&ignoring_seed(fake)).progress(quiet).run() {
             check(&e, &[&path, &dir])?;
         }
     }

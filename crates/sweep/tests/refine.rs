@@ -11,9 +11,10 @@ use peel_model::Params;
 use peel_sweep::refine::{same_region, Known, Plan, Stop};
 use peel_sweep::runner::failed_record;
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE};
+use peel_sweep::testing::ignoring_seed;
 use peel_sweep::{
-    run_with, Attractor, Class, ClassifierSettings, ClassifyError, PointResult, Progress,
-    RunOptions, SweepDefinition, SweepSummary,
+    Attractor, Class, ClassifierSettings, ClassifyError, PointResult, Progress, RunOptions, Runner,
+    SweepDefinition, SweepSummary,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -87,7 +88,11 @@ fn opts(dir: &Path, threads: usize) -> RunOptions {
 }
 
 fn run(def: &SweepDefinition, dir: &Path, threads: usize) -> SweepSummary {
-    run_with(def, &opts(dir, threads), circle, |_: &Progress<'_>| {}).unwrap()
+    Runner::new(def, opts(dir, threads))
+        .classifier(&ignoring_seed(circle))
+        .progress(|_: &Progress<'_>| {})
+        .run()
+        .unwrap()
 }
 
 /// A record's position on the finest lattice, `(a along I, b along m)`, read off its
@@ -288,7 +293,11 @@ fn undecided_and_failed_corners_split_their_cells() {
                 },
             )
         };
-        let s = run_with(&def, &opts(&dir, 2), f, |_: &Progress<'_>| {}).unwrap();
+        let s = Runner::new(&def, opts(&dir, 2))
+            .classifier(&ignoring_seed(f))
+            .progress(|_: &Progress<'_>| {})
+            .run()
+            .unwrap();
         let r = s.refine.unwrap();
         assert_eq!(r.points_per_level[1], 16, "{odd}: {:?}", r.points_per_level);
         // Further down, only the 4 cells that have the point as a corner split each level.

@@ -10,9 +10,10 @@ use std::time::Duration;
 
 use peel_model::Params;
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE, SUMMARY_FILE};
+use peel_sweep::testing::ignoring_seed;
 use peel_sweep::{
-    run_until, run_with, Class, ClassifierSettings, ErrorKind, PointError, PointResult, Progress,
-    RunOptions, SweepDefinition, SweepError,
+    Class, ClassifierSettings, ErrorKind, PointError, PointResult, Progress, RunOptions, Runner,
+    SweepDefinition, SweepError,
 };
 
 fn tmp(name: &str) -> PathBuf {
@@ -107,13 +108,16 @@ fn fresh_run_writes_everything() {
     let dir = tmp("fresh");
     let d = def(DEF);
     let calls = Mutex::new(Vec::new());
-    let summary = run_with(&d, &opts(&dir, 2), fake, |p: &Progress<'_>| {
-        calls
-            .lock()
-            .unwrap()
-            .push((p.done, p.total, p.counts.total(), p.last.is_some()));
-    })
-    .unwrap();
+    let summary = Runner::new(&d, opts(&dir, 2))
+        .classifier(&ignoring_seed(fake))
+        .progress(|p: &Progress<'_>| {
+            calls
+                .lock()
+                .unwrap()
+                .push((p.done, p.total, p.counts.total(), p.last.is_some()));
+        })
+        .run()
+        .unwrap();
     let calls = calls.into_inner().unwrap();
     assert_eq!(calls.len(), 28);
     assert_eq!(calls[0], (0, 27, 0, false));
@@ -173,7 +177,11 @@ fn thread_count_and_completion_order_do_not_matter() {
     let mut files = Vec::new();
     for threads in [1, 2, 4] {
         let dir = tmp(&format!("threads-{threads}"));
-        run_with(&d, &opts(&dir, threads), slow, quiet).unwrap();
+        Runner::new(&d, opts(&dir, threads))
+            .classifier(&ignoring_seed(slow))
+            .progress(quiet)
+            .run()
+            .unwrap();
         files.push(without_timing(&dir));
     }
     assert_eq!(files[0], files[1]);
@@ -185,13 +193,21 @@ fn thread_count_and_completion_order_do_not_matter() {
 fn resume_skips_finished_points_and_drops_a_torn_line() {
     let d = def(DEF);
     let full = tmp("resume-full");
-    run_with(&d, &opts(&full, 2), fake, quiet).unwrap();
+    Runner::new(&d, opts(&full, 2))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     let reference = without_timing(&full);
 
     // A run killed after 10 points, while writing the 11th: the first 10 lines in
     // completion (here: reversed) order and half a line.
     let dir = tmp("resume");
-    run_with(&d, &opts(&dir, 1), fake, quiet).unwrap();
+    Runner::new(&d, opts(&dir, 1))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     let text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     let mut partial: String = lines[..10].iter().rev().map(|l| format!("{l}\n")).collect();
@@ -200,21 +216,19 @@ fn resume_skips_finished_points_and_drops_a_torn_line() {
 
     let calls = AtomicUsize::new(0);
     let first = Mutex::new(None);
-    let s = run_with(
-        &d,
-        &opts(&dir, 2),
-        |p: &Params| {
+    let s = Runner::new(&d, opts(&dir, 2))
+        .classifier(&ignoring_seed(|p: &Params| {
             calls.fetch_add(1, Ordering::SeqCst);
             fake(p)
-        },
-        |p: &Progress<'_>| {
+        }))
+        .progress(|p: &Progress<'_>| {
             if p.last.is_none() {
                 *first.lock().unwrap() =
                     Some((p.done, p.resumed, p.torn_line_dropped, p.counts.total()));
             }
-        },
-    )
-    .unwrap();
+        })
+        .run()
+        .unwrap();
     assert_eq!(calls.load(Ordering::SeqCst), 17);
     assert_eq!(first.into_inner().unwrap(), Some((10, 10, true, 10)));
     assert_eq!((s.points, s.computed, s.resumed), (27, 17, 10));
@@ -226,16 +240,14 @@ fn resume_skips_finished_points_and_drops_a_torn_line() {
 
     // Resuming a finished sweep computes nothing and keeps the file.
     let calls = AtomicUsize::new(0);
-    let s = run_with(
-        &d,
-        &opts(&dir, 2),
-        |p: &Params| {
+    let s = Runner::new(&d, opts(&dir, 2))
+        .classifier(&ignoring_seed(|p: &Params| {
             calls.fetch_add(1, Ordering::SeqCst);
             fake(p)
-        },
-        quiet,
-    )
-    .unwrap();
+        }))
+        .progress(quiet)
+        .run()
+        .unwrap();
     assert_eq!((calls.load(Ordering::SeqCst), s.resumed), (0, 27));
     assert_eq!(without_timing(&dir), reference);
 }
@@ -244,12 +256,20 @@ fn resume_skips_finished_points_and_drops_a_torn_line() {
 fn a_last_line_without_newline_is_kept() {
     let d = def(DEF);
     let dir = tmp("no-newline");
-    run_with(&d, &opts(&dir, 1), fake, quiet).unwrap();
+    Runner::new(&d, opts(&dir, 1))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     let reference = without_timing(&dir);
     let text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     fs::write(dir.join(POINTS_FILE), lines[..5].join("\n")).unwrap();
-    let s = run_with(&d, &opts(&dir, 2), fake, quiet).unwrap();
+    let s = Runner::new(&d, opts(&dir, 2))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     assert_eq!((s.resumed, s.computed), (5, 22));
     assert_eq!(without_timing(&dir), reference);
 }
@@ -258,10 +278,18 @@ fn a_last_line_without_newline_is_kept() {
 fn a_changed_definition_is_refused_or_moved_aside() {
     let dir = tmp("changed");
     let a = def(DEF);
-    run_with(&a, &opts(&dir, 2), fake, quiet).unwrap();
+    Runner::new(&a, opts(&dir, 2))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     let before = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
     let b = def(&DEF.replace("[1e-3, 1e-2, 0.1]", "[1e-3, 1e-2]"));
-    let err = run_with(&b, &opts(&dir, 2), fake, quiet).unwrap_err();
+    let err = Runner::new(&b, opts(&dir, 2))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap_err();
     assert!(matches!(err, SweepError::Changed { .. }), "{err:?}");
     assert!(err.is_usage());
     let msg = err.to_string();
@@ -280,13 +308,20 @@ fn a_changed_definition_is_refused_or_moved_aside() {
         "\"name\": \"t\", \"classifier\": {\"atol\": 1e-12},",
     ));
     assert!(matches!(
-        run_with(&c, &opts(&dir, 2), fake, quiet),
+        Runner::new(&c, opts(&dir, 2))
+            .classifier(&ignoring_seed(fake))
+            .progress(quiet)
+            .run(),
         Err(SweepError::Changed { .. })
     ));
 
     let mut o = opts(&dir, 2);
     o.force_new = true;
-    let s = run_with(&b, &o, fake, quiet).unwrap();
+    let s = Runner::new(&b, o)
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     let aside = PathBuf::from(format!("{}.old-1", dir.display()));
     assert_eq!(s.moved_aside.as_deref(), Some(aside.as_path()));
     assert_eq!(fs::read_to_string(aside.join(POINTS_FILE)).unwrap(), before);
@@ -299,7 +334,11 @@ fn points_without_a_sweep_file_are_refused() {
     let dir = tmp("unidentified");
     fs::create_dir_all(&dir).unwrap();
     fs::write(dir.join(POINTS_FILE), "{}\n").unwrap();
-    let err = run_with(&def(DEF), &opts(&dir, 1), fake, quiet).unwrap_err();
+    let err = Runner::new(&def(DEF), opts(&dir, 1))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap_err();
     assert!(
         matches!(err, SweepError::Unidentified { .. }) && err.is_usage(),
         "{err:?}"
@@ -307,19 +346,31 @@ fn points_without_a_sweep_file_are_refused() {
     // An empty directory is fine.
     let dir = tmp("empty-dir");
     fs::create_dir_all(&dir).unwrap();
-    run_with(&def(DEF), &opts(&dir, 1), fake, quiet).unwrap();
+    Runner::new(&def(DEF), opts(&dir, 1))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
 }
 
 #[test]
 fn a_corrupt_middle_line_is_an_error() {
     let d = def(DEF);
     let dir = tmp("corrupt");
-    run_with(&d, &opts(&dir, 1), fake, quiet).unwrap();
+    Runner::new(&d, opts(&dir, 1))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     let text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
     lines[3] = "{\"inertia\": garbage".into();
     fs::write(dir.join(POINTS_FILE), lines.join("\n") + "\n").unwrap();
-    let err = run_with(&d, &opts(&dir, 1), fake, quiet).unwrap_err();
+    let err = Runner::new(&d, opts(&dir, 1))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap_err();
     assert!(
         matches!(err, SweepError::Corrupt { line: 4, .. }),
         "{err:?}"
@@ -352,7 +403,11 @@ fn failures_and_panics_are_recorded_and_the_sweep_goes_on() {
         r
     };
     // (The default hook prints the injected panic's message; that is expected.)
-    let s = run_with(&d, &opts(&dir, 2), classify, quiet).unwrap();
+    let s = Runner::new(&d, opts(&dir, 2))
+        .classifier(&ignoring_seed(classify))
+        .progress(quiet)
+        .run()
+        .unwrap();
     assert_eq!(s.points, 27);
     assert_eq!(s.counts.get(Class::Failed), 3);
     let got = read_points(&dir.join(POINTS_FILE)).unwrap();
@@ -400,7 +455,11 @@ fn force_new_never_moves_a_directory_that_is_not_a_results_directory() {
     fs::write(dir.join("notes.txt"), "mine").unwrap();
     let mut o = opts(&dir, 1);
     o.force_new = true;
-    let s = run_with(&def(DEF), &o, fake, quiet).unwrap();
+    let s = Runner::new(&def(DEF), o)
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     assert!(s.moved_aside.is_none());
     assert_eq!(fs::read_to_string(dir.join("notes.txt")).unwrap(), "mine");
     assert!(!Path::new(&format!("{}.old-1", dir.display())).exists());
@@ -419,7 +478,11 @@ fn errors_are_recorded_by_kind_and_old_string_errors_still_read() {
         }
         r
     };
-    run_with(&d, &opts(&dir, 1), with_error, quiet).unwrap();
+    Runner::new(&d, opts(&dir, 1))
+        .classifier(&ignoring_seed(with_error))
+        .progress(quiet)
+        .run()
+        .unwrap();
     let text = fs::read_to_string(dir.join(POINTS_FILE)).unwrap();
     let first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
     assert_eq!(
@@ -441,7 +504,11 @@ fn errors_are_recorded_by_kind_and_old_string_errors_still_read() {
         .collect();
     assert!(old[0].contains(r#""error":"no crossing"#), "{}", old[0]);
     fs::write(dir.join(POINTS_FILE), old.join("\n") + "\n").unwrap();
-    let s = run_with(&d, &opts(&dir, 1), with_error, quiet).unwrap();
+    let s = Runner::new(&d, opts(&dir, 1))
+        .classifier(&ignoring_seed(with_error))
+        .progress(quiet)
+        .run()
+        .unwrap();
     assert_eq!((s.resumed, s.computed), (3, 24));
     assert_eq!(
         fs::read_to_string(dir.join(POINTS_FILE))
@@ -476,7 +543,11 @@ fn a_cancelled_run_stops_keeps_its_points_and_resumes() {
     // every finished point kept, and a rerun resumes to the uninterrupted run's file.
     let d = def(DEF);
     let full = tmp("cancel-full");
-    run_with(&d, &opts(&full, 2), fake, quiet).unwrap();
+    Runner::new(&d, opts(&full, 2))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     let dir = tmp("cancelled");
     let cancel = AtomicBool::new(false);
     // The flag goes up after the fifth point, from the progress hook; one thread, so no
@@ -486,7 +557,12 @@ fn a_cancelled_run_stops_keeps_its_points_and_resumes() {
             cancel.store(true, Ordering::Relaxed);
         }
     };
-    let err = run_until(&d, &opts(&dir, 1), fake, stop_after_5, &cancel).unwrap_err();
+    let err = Runner::new(&d, opts(&dir, 1))
+        .classifier(&ignoring_seed(fake))
+        .progress(stop_after_5)
+        .cancel(&cancel)
+        .run()
+        .unwrap_err();
     assert!(
         matches!(
             err,
@@ -509,7 +585,11 @@ fn a_cancelled_run_stops_keeps_its_points_and_resumes() {
         !dir.join(SUMMARY_FILE).exists(),
         "no summary for a stopped run"
     );
-    let summary = run_with(&d, &opts(&dir, 2), fake, quiet).unwrap();
+    let summary = Runner::new(&d, opts(&dir, 2))
+        .classifier(&ignoring_seed(fake))
+        .progress(quiet)
+        .run()
+        .unwrap();
     assert_eq!((summary.resumed, summary.computed), (5, 22));
     assert_eq!(without_timing(&dir), without_timing(&full));
 }

@@ -17,7 +17,8 @@
 
 use std::collections::HashMap;
 
-use peel_sweep::refine::{record_key, Cell, Key, Lattice, Node};
+use peel_sweep::refine::{Cell, Lattice, Node};
+use peel_sweep::PointKey;
 use peel_sweep::{Class, PointResult};
 use serde::Serialize;
 
@@ -62,7 +63,7 @@ struct Block {
 struct Mesh<'a> {
     lattice: &'a Lattice,
     v: usize,
-    classes: &'a HashMap<Key, Class>,
+    classes: &'a HashMap<PointKey, Class>,
 }
 
 impl Mesh<'_> {
@@ -228,7 +229,10 @@ impl Mesh<'_> {
 
 /// The regions of every panel of a sweep on `lattice` with results `points`.
 pub fn regions(lattice: &Lattice, points: &[PointResult]) -> Vec<PanelRegions> {
-    let classes: HashMap<Key, Class> = points.iter().map(|r| (record_key(r), r.class)).collect();
+    let classes: HashMap<PointKey, Class> = points
+        .iter()
+        .map(|r| (PointKey::of_record(r), r.class))
+        .collect();
     (0..lattice.velocities().len())
         .map(|v| {
             Mesh {

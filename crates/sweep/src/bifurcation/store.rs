@@ -6,15 +6,20 @@
 //! `final_state` (JSON numbers read back to the same bits), so an interrupted run ends with
 //! the same file as an uninterrupted one. At the end the file is rewritten in walk order
 //! (the up leg, then the down leg).
+//!
+//! The file is the crate's one JSON-lines store ([`crate::jsonl`]: torn line, appends,
+//! sync, atomic rewrite, move-aside), and a run holds its lock (`bifurcation.jsonl.lock`)
+//! from start to end, as a sweep's run holds its points file's.
 
-use std::fs::{self, File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
+use std::fs;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 use super::{point, BifurcationDef, BifurcationPoint};
 use crate::continuation::{legs, walk, Leg, Step};
+use crate::jsonl::{self, Appender};
+use crate::lock::{self, WriterLock};
 use crate::SweepError;
 
 pub const DEFINITION_FILE: &str = "bifurcation.json";
@@ -31,18 +36,13 @@ pub fn run(
     progress: &(dyn Fn(usize, usize) + Sync),
     stop: &AtomicBool,
 ) -> Result<Vec<BifurcationPoint>, SweepError> {
-    prepare(def, dir, force_new)?;
+    let _lock = prepare(def, dir, force_new)?;
     let path = dir.join(BIFURCATION_FILE);
-    let done = read_points(&path)?;
-    rewrite(&path, &done)?;
+    let mut loaded = jsonl::load::<BifurcationPoint>(&path)?;
+    let done = std::mem::take(&mut loaded.records);
     let legs = legs(&def.values(), def.both_ways);
     let total: usize = legs.iter().map(Vec::len).sum();
-    let file = OpenOptions::new()
-        .append(true)
-        .create(true)
-        .open(&path)
-        .map_err(|e| SweepError::io("open", &path, e))?;
-    let out = Mutex::new((file, done.len()));
+    let out = Mutex::new((Appender::open(&path, &loaded)?, done.len()));
     progress(done.len(), total);
     let results: Vec<Result<(), SweepError>> = std::thread::scope(|sc| {
         let handles: Vec<_> = legs
@@ -58,6 +58,8 @@ pub fn run(
             .collect()
     });
     results.into_iter().collect::<Result<Vec<()>, _>>()?;
+    let (appender, _) = out.into_inner().unwrap_or_else(|e| e.into_inner());
+    appender.finish()?;
     let mut all = read_points(&path)?;
     if all.len() < total {
         return Err(SweepError::Interrupted {
@@ -67,7 +69,7 @@ pub fn run(
         });
     }
     sort(&mut all);
-    rewrite(&path, &all)?;
+    jsonl::rewrite(&path, "bifurcation.jsonl.tmp", &all)?;
     Ok(all)
 }
 
@@ -76,7 +78,7 @@ fn run_leg(
     def: &BifurcationDef,
     steps: &[Step],
     done: &[BifurcationPoint],
-    out: &Mutex<(File, usize)>,
+    out: &Mutex<(Appender, usize)>,
     path: &Path,
     progress: &(dyn Fn(usize, usize) + Sync),
     total: usize,
@@ -110,11 +112,8 @@ fn run_leg(
             });
         }
         let p = point(def, st, seed.copied());
-        let line = serde_json::to_string(&p).expect("a point serialises");
         let mut g = out.lock().unwrap_or_else(|e| e.into_inner());
-        writeln!(g.0, "{line}")
-            .and_then(|_| g.0.flush())
-            .map_err(|e| SweepError::io("append to", path, e))?;
+        g.0.append_record(&p)?;
         g.1 += 1;
         progress(g.1, total);
         Ok(p.final_state)
@@ -127,8 +126,9 @@ fn run_leg(
     })
 }
 
-/// Check or write the definition.
-fn prepare(def: &BifurcationDef, dir: &Path, force_new: bool) -> Result<(), SweepError> {
+/// Checks or writes the definition (moving another one's directory aside with
+/// `force_new`) and takes the lock of the points file.
+fn prepare(def: &BifurcationDef, dir: &Path, force_new: bool) -> Result<WriterLock, SweepError> {
     if let Some(message) = def.invalid() {
         return Err(SweepError::Field {
             path: dir.join(DEFINITION_FILE),
@@ -137,11 +137,11 @@ fn prepare(def: &BifurcationDef, dir: &Path, force_new: bool) -> Result<(), Swee
         });
     }
     let file = dir.join(DEFINITION_FILE);
-    let text = serde_json::to_string_pretty(def).expect("a definition serialises");
+    let text = serde_json::to_string_pretty(def).expect("a definition serialises") + "\n";
     if let Ok(old) = fs::read_to_string(&file) {
         let same = serde_json::from_str::<BifurcationDef>(&old).is_ok_and(|o| &o == def);
         if same && !force_new {
-            return Ok(());
+            return lock::lock_points(dir, BIFURCATION_FILE);
         }
         if !force_new {
             return Err(SweepError::Changed {
@@ -150,45 +150,20 @@ fn prepare(def: &BifurcationDef, dir: &Path, force_new: bool) -> Result<(), Swee
                 expected: "this line".into(),
             });
         }
-        let aside = (1..)
-            .map(|n| dir.with_extension(format!("old-{n}")))
-            .find(|p| !p.exists())
-            .expect("a free name");
-        fs::rename(dir, &aside).map_err(|e| SweepError::io("move aside", dir, e))?;
+        // Not under a running writer.
+        let _writers = lock::lock_all(dir)?;
+        jsonl::move_aside(dir)?;
     }
     fs::create_dir_all(dir).map_err(|e| SweepError::io("create", dir, e))?;
-    fs::write(&file, text + "\n").map_err(|e| SweepError::io("write", &file, e))
+    let lock = lock::lock_points(dir, BIFURCATION_FILE)?;
+    jsonl::write_atomic(&file, "bifurcation.json.tmp", text.as_bytes())?;
+    Ok(lock)
 }
 
 /// The points of a `bifurcation.jsonl`; a torn last line (a run killed mid-write) is left
 /// out, any other unreadable line is an error. A missing file has none.
 pub fn read_points(path: &Path) -> Result<Vec<BifurcationPoint>, SweepError> {
-    let Ok(f) = File::open(path) else {
-        return Ok(vec![]);
-    };
-    let lines: Vec<String> = BufReader::new(f)
-        .lines()
-        .collect::<Result<_, _>>()
-        .map_err(|e| SweepError::io("read", path, e))?;
-    let n = lines.len();
-    let mut out = vec![];
-    for (i, l) in lines.iter().enumerate() {
-        if l.trim().is_empty() {
-            continue;
-        }
-        match serde_json::from_str(l) {
-            Ok(p) => out.push(p),
-            Err(_) if i + 1 == n => break,
-            Err(e) => {
-                return Err(SweepError::Corrupt {
-                    path: path.to_path_buf(),
-                    line: i + 1,
-                    message: e.to_string(),
-                })
-            }
-        }
-    }
-    Ok(out)
+    Ok(jsonl::load(path)?.records)
 }
 
 /// Walk order: the up leg by ascending index, then the down leg by descending index.
@@ -197,16 +172,4 @@ fn sort(points: &mut [BifurcationPoint]) {
         Leg::Up => (0, p.index as i64),
         Leg::Down => (1, -(p.index as i64)),
     });
-}
-
-/// Replace the file by these points, atomically (a temporary file renamed over it).
-fn rewrite(path: &Path, points: &[BifurcationPoint]) -> Result<(), SweepError> {
-    let tmp = path.with_extension("jsonl.tmp");
-    let mut text = String::new();
-    for p in points {
-        text.push_str(&serde_json::to_string(p).expect("a point serialises"));
-        text.push('\n');
-    }
-    fs::write(&tmp, text).map_err(|e| SweepError::io("write", &tmp, e))?;
-    fs::rename(&tmp, path).map_err(|e| SweepError::io("rename", &tmp, e))
 }

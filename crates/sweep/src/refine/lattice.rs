@@ -11,6 +11,8 @@
 
 use peel_model::Params;
 
+use crate::key::PointKey;
+
 use crate::axis::round12;
 use crate::SweepDefinition;
 
@@ -58,14 +60,6 @@ impl AxisNodes {
     fn last(&self, levels: u32) -> u64 {
         ((self.coarse.len() as u64).saturating_sub(1)) << levels
     }
-}
-
-/// A point's key in a points file: the bits of (velocity, inertia, mass).
-pub type Key = (u64, u64, u64);
-
-/// The key of `p`.
-pub fn key_of(p: &Params) -> Key {
-    (p.velocity.to_bits(), p.inertia.to_bits(), p.mass.to_bits())
 }
 
 /// A point of the lattice: the index of its velocity and its integer coordinates along I
@@ -169,8 +163,8 @@ impl Lattice {
     }
 
     /// `n`'s key in a points file: the bits of (velocity, inertia, mass).
-    pub fn key(&self, n: &Node) -> Key {
-        key_of(&self.params(n))
+    pub fn key(&self, n: &Node) -> PointKey {
+        PointKey::of(&self.params(n))
     }
 
     /// `log10 I` of the node `i` along I, unrounded.

@@ -25,8 +25,8 @@ mod rule;
 mod spec;
 mod step;
 
-pub use lattice::{Cell, Key, Lattice, Node};
-pub use plan::{record_key, Known, Plan, RefineSummary, Stop};
+pub use lattice::{Cell, Lattice, Node};
+pub use plan::{Known, Plan, RefineSummary, Stop};
 pub use rule::{same_region, splits};
 pub use spec::{Refine, MAX_LEVELS, REFINED_AXES};
 

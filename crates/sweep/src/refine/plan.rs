@@ -21,13 +21,14 @@ use peel_model::Params;
 use schemars::JsonSchema;
 use serde::Serialize;
 
-use super::lattice::{Cell, Key, Lattice, Node};
+use super::lattice::{Cell, Lattice, Node};
 use super::rule::splits;
+use crate::key::PointKey;
 use crate::{PointResult, SweepDefinition};
 
 /// Results by the bits of (velocity, inertia, mass), the first copy of each point.
 #[derive(Debug, Default)]
-pub struct Known(HashMap<Key, PointResult>);
+pub struct Known(HashMap<PointKey, PointResult>);
 
 impl Known {
     pub fn new() -> Known {
@@ -36,10 +37,10 @@ impl Known {
 
     /// Adds `r` unless its point is known already.
     pub fn add(&mut self, r: PointResult) {
-        self.0.entry(record_key(&r)).or_insert(r);
+        self.0.entry(PointKey::of_record(&r)).or_insert(r);
     }
 
-    pub fn get(&self, key: &Key) -> Option<&PointResult> {
+    pub fn get(&self, key: &PointKey) -> Option<&PointResult> {
         self.0.get(key)
     }
 
@@ -60,11 +61,6 @@ impl FromIterator<PointResult> for Known {
         }
         k
     }
-}
-
-/// The key of a record's point.
-pub fn record_key(r: &PointResult) -> Key {
-    (r.velocity.to_bits(), r.inertia.to_bits(), r.mass.to_bits())
 }
 
 /// Why a plan has no level after its last.

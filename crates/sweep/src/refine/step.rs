@@ -12,8 +12,8 @@ use std::path::Path;
 
 use peel_model::Params;
 
-use super::lattice::{key_of, Key};
-use super::plan::{record_key, Known, Plan, RefineSummary};
+use super::plan::{Known, Plan, RefineSummary};
+use crate::key::PointKey;
 use crate::shard::{assign, read_shard_file, shard_indices, Shard};
 use crate::store::{read_points_checked, POINTS_FILE};
 use crate::{PointResult, SweepDefinition, SweepError};
@@ -50,9 +50,9 @@ fn known_results(
     dir: &Path,
     own: &Path,
     shard: Option<Shard>,
-) -> Result<(Known, HashSet<Key>), SweepError> {
+) -> Result<(Known, HashSet<PointKey>), SweepError> {
     let (mine, _) = read_points_checked(own)?;
-    let own_keys = mine.iter().map(record_key).collect();
+    let own_keys = mine.iter().map(PointKey::of_record).collect();
     let mut known: Known = mine.into_iter().collect();
     if let Some(s) = shard {
         let fingerprint = def.fingerprint();
@@ -126,7 +126,7 @@ pub(crate) fn next(
     };
     let points: Vec<Params> = share(plan.points(target), shard)
         .into_iter()
-        .filter(|p| !own_keys.contains(&key_of(p)))
+        .filter(|p| !own_keys.contains(&PointKey::of(p)))
         .collect();
     let run = (!points.is_empty()).then_some((target, points));
     Ok(Next { plan, all, run })

@@ -16,10 +16,11 @@ use peel_model::Params;
 
 use crate::bifurcation::ParamAxis;
 use crate::classify::{StartKind, Survey};
-use crate::{Class, ClassifierSettings, PointResult};
+use crate::key::PointKey;
+use crate::{Class, ClassifierSettings, PointResult, Seeds};
 
-/// A classifier that takes a seed: `classify_seeded` or a synthetic one.
-pub type Seeded<'a> =
+/// A point's classifier as a line walks it: point, settings, seed.
+pub(crate) type Seeded<'a> =
     dyn Fn(&Params, &ClassifierSettings, Option<[f64; 4]>) -> PointResult + Sync + 'a;
 
 /// The coordinate of `p` along `axis`.
@@ -34,11 +35,7 @@ fn along(p: &Params, axis: ParamAxis) -> f64 {
 /// The lines of `all` along `axis` that hold a point of `pending`, each sorted along the
 /// axis, in a fixed order (by the other coordinates' bits).
 pub(crate) fn lines_of(all: &[Params], pending: &[&Params], axis: ParamAxis) -> Vec<Vec<Params>> {
-    let rest = |p: &Params| {
-        let b = [p.inertia.to_bits(), p.mass.to_bits(), p.velocity.to_bits()];
-        let skip = axis as usize;
-        [b[(skip + 1) % 3], b[(skip + 2) % 3]]
-    };
+    let rest = |p: &Params| PointKey::of(p).line(axis);
     let mut lines: BTreeMap<[u64; 2], Vec<Params>> = BTreeMap::new();
     for p in all {
         lines.entry(rest(p)).or_default().push(*p);
@@ -61,8 +58,10 @@ pub(crate) fn walk_line(
     seeded: &Seeded<'_>,
 ) -> Vec<PointResult> {
     let mut up: Vec<PointResult> = Vec::with_capacity(line.len());
+    let mut up_seeds = Vec::with_capacity(line.len());
     for p in line {
         let seed = up.last().and_then(|r| r.final_state);
+        up_seeds.push(seed);
         up.push(seeded(p, settings, seed));
     }
     let only_seed = ClassifierSettings {
@@ -70,16 +69,25 @@ pub(crate) fn walk_line(
         ..settings.clone()
     };
     let mut down: Vec<Option<PointResult>> = vec![None; line.len()];
+    let mut down_seeds = vec![None; line.len()];
     let mut seed = up.last().and_then(|r| r.final_state);
     for i in (0..line.len().saturating_sub(1)).rev() {
         let Some(y) = seed else { break };
+        down_seeds[i] = Some(y);
         let r = seeded(&line[i], &only_seed, Some(y));
         seed = r.final_state;
         down[i] = Some(r);
     }
     up.into_iter()
         .zip(down)
-        .map(|(u, d)| merge_legs(u, d, settings))
+        .zip(up_seeds.into_iter().zip(down_seeds))
+        .map(|((u, d), (up, down))| {
+            let mut r = merge_legs(u, d, settings);
+            if up.is_some() || down.is_some() {
+                r.seeds = Some(Seeds { up, down });
+            }
+            r
+        })
         .collect()
 }
 

@@ -8,6 +8,11 @@
 //! the states, e.g. in each record's `final_state`). Each leg starts at the system's default
 //! start (the down leg at the top value), so the two legs are independent and run in
 //! parallel; both have a point at every value.
+//!
+//! A continuation sweep's lines ([`lines`]) walk the same way with the classifier, each
+//! point's record merged from its two legs.
+
+pub(crate) mod lines;
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
