@@ -9,15 +9,10 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use peel_figures::diagram::{self, DiagramOptions, View};
-use peel_model::Params;
 use peel_sweep::refine::Lattice;
-use peel_sweep::runner::failed_record;
 use peel_sweep::store::{read_points, POINTS_FILE};
-use peel_sweep::testing::ignoring_seed;
-use peel_sweep::{
-    Class, ClassifierSettings, ClassifyError, PointResult, Progress, RunOptions, Runner,
-    SweepDefinition,
-};
+use peel_sweep::testing::Circle;
+use peel_sweep::{Class, PointResult, Progress, RunOptions, Runner, SweepDefinition};
 
 fn tmp(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
@@ -32,27 +27,13 @@ const CENTRE: (f64, f64) = (-3.1, -1.9);
 const RADIUS: f64 = 1.35;
 const STEP: f64 = 1.0 / 16.0;
 
-fn circle(p: &Params) -> PointResult {
-    let (di, dm) = (p.inertia.log10() - CENTRE.0, p.mass.log10() - CENTRE.1);
-    let class = if p.velocity > 5.0 {
-        Class::FixedPoint
-    } else if di * di + dm * dm < RADIUS * RADIUS {
-        Class::Chaotic
-    } else {
-        Class::Periodic
-    };
-    let note = ClassifyError::Synthetic {
-        note: "test".into(),
-    };
-    PointResult {
-        class,
-        exponents: vec![0.5, -1.0],
-        stderr: vec![0.01, 0.0],
-        t_transient: 3.0,
-        error: None,
-        ..failed_record(p, &ClassifierSettings::default(), note)
-    }
-}
+/// Chaotic inside the circle, periodic outside, a fixed point at V = 6.
+const CIRCLE: Circle = Circle {
+    log_inertia: CENTRE.0,
+    log_mass: CENTRE.1,
+    radius: RADIUS,
+    fixed_above: 5.0,
+};
 
 fn definition(refine: &str) -> SweepDefinition {
     SweepDefinition::from_json_str(
@@ -71,7 +52,7 @@ const REFINE: &str = r#", "refine": {"axes": ["inertia", "mass"], "levels": 4}"#
 
 fn run(def: &SweepDefinition, dir: &Path) -> Vec<PointResult> {
     Runner::new(def, RunOptions::new(dir))
-        .classifier(&ignoring_seed(circle))
+        .classifier(&CIRCLE)
         .progress(|_: &Progress<'_>| {})
         .run()
         .unwrap();

@@ -1,6 +1,6 @@
 //! A continuation sweep (`"continuation": {"axis": "mass"}`) with a synthetic seeded
-//! classifier that has the attractors of the Bautin normal form (solver catalogue,
-//! `problems::Bautin`): with μ = log10(m / 1e-2), a focus stable for μ < 0 and a cycle that
+//! classifier that has the attractors of the Bautin normal form (`testing::Bautin`; solver
+//! catalogue, `problems::Bautin`): with μ = log10(m / 1e-2), a focus stable for μ < 0 and a cycle that
 //! exists for μ > −1/2, so up and down legs disagree exactly on (−1/2, 0). The real flow's
 //! walk is checked in `tests/attractors.rs`; here the sweep's lines: their order, seeding,
 //! merge into multistable records, resume and thread-count independence.
@@ -10,13 +10,14 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use peel_model::Params;
-use peel_sweep::classify::{Fingerprint, StartKind};
+use peel_sweep::classify::StartKind;
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE};
+use peel_sweep::testing::Bautin;
 use peel_sweep::{
-    Attractor, Class, ClassifierSettings, PointResult, RunOptions, Runner, SweepDefinition,
+    Class, Classifier, ClassifierSettings, PointResult, RunOptions, Runner, SweepDefinition,
 };
 
-const FOLD: f64 = -0.5;
+const FOLD: f64 = Bautin::FOLD;
 
 fn tmp(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
@@ -43,40 +44,6 @@ fn definition() -> SweepDefinition {
     .unwrap()
 }
 
-/// The synthetic classifier: state x = 0 (focus) or 1 (cycle) in `final_state[0]`; no
-/// seed means the settings' starts, which begin at the focus.
-fn bautin(p: &Params, s: &ClassifierSettings, seed: Option<[f64; 4]>) -> PointResult {
-    let mu = (p.mass / 1e-2).log10();
-    let on_cycle = match seed {
-        None => mu >= 0.0,
-        Some(y) if y[0] == 0.0 => mu >= 0.0,
-        Some(_) => mu > FOLD,
-    };
-    let mut r = PointResult::empty(p, s);
-    let mut a = Attractor::of_class(if on_cycle {
-        Class::Periodic
-    } else {
-        Class::FixedPoint
-    });
-    a.starts = vec![if seed.is_some() {
-        StartKind::Seed
-    } else {
-        StartKind::FixedPoint
-    }];
-    a.final_state = [if on_cycle { 1.0 } else { 0.0 }, 0.0, 0.0, 1.0];
-    a.fingerprint = if on_cycle {
-        a.period = Some(1.0);
-        Fingerprint::from_windows(&[vec![1.0]], vec![1.0])
-    } else {
-        Fingerprint::fixed_point(&[0.0], 1e-6)
-    };
-    r.class = a.class;
-    r.period = a.period;
-    r.final_state = Some(a.final_state);
-    r.attractors = vec![a];
-    r
-}
-
 fn opts(dir: &Path, threads: usize) -> RunOptions {
     RunOptions {
         out_dir: dir.to_path_buf(),
@@ -94,7 +61,7 @@ fn up_and_down_legs_disagree_on_the_hysteresis_interval() {
     let calls = AtomicUsize::new(0);
     let counted = |p: &Params, s: &ClassifierSettings, seed| {
         calls.fetch_add(1, Ordering::Relaxed);
-        bautin(p, s, seed)
+        Bautin.classify(p, s, seed)
     };
     let summary = Runner::new(&def, opts(&dir, 2))
         .classifier(&counted)
@@ -138,7 +105,7 @@ fn up_and_down_legs_disagree_on_the_hysteresis_interval() {
     // The same file with one thread, and after a kill that left half the points.
     let one = tmp("one");
     Runner::new(&def, opts(&one, 1))
-        .classifier(&bautin)
+        .classifier(&Bautin)
         .progress(|_: &_| {})
         .run()
         .unwrap();
@@ -161,7 +128,7 @@ fn up_and_down_legs_disagree_on_the_hysteresis_interval() {
     let half: Vec<&str> = all.lines().take(25).collect();
     fs::write(&file, half.join("\n") + "\n").unwrap();
     Runner::new(&def, opts(&dir, 2))
-        .classifier(&bautin)
+        .classifier(&Bautin)
         .progress(|_: &_| {})
         .run()
         .unwrap();

@@ -10,7 +10,8 @@ use std::time::Duration;
 
 use peel_model::Params;
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE, SUMMARY_FILE};
-use peel_sweep::testing::ignoring_seed;
+use peel_sweep::testing::{ignoring_seed, Mosaic};
+use peel_sweep::Classifier;
 use peel_sweep::{
     Class, ClassifierSettings, ErrorKind, PointError, PointResult, Progress, RunOptions, Runner,
     SweepDefinition, SweepError,
@@ -39,31 +40,9 @@ const DEF: &str = r#"{"name": "t", "axes": {
     "velocity": [1, 2, 6]}}"#;
 
 /// A deterministic fake result for a point.
+/// The synthetic classifier of these tests: every field a function of the point.
 fn fake(p: &Params) -> PointResult {
-    let k = ((p.inertia.log10() * 7.0 + p.mass.log10() * 3.0 + p.velocity)
-        .abs()
-        .round() as usize)
-        % 6;
-    let class = [
-        Class::FixedPoint,
-        Class::Periodic,
-        Class::LongPeriodic,
-        Class::QuasiPeriodic,
-        Class::MarginallyChaotic,
-        Class::Chaotic,
-    ][k];
-    PointResult {
-        class,
-        exponents: vec![p.inertia.ln(), -p.mass, 1.0 / 3.0],
-        stderr: vec![1e-3, 0.0, 0.1],
-        period: Some(p.velocity.sqrt()),
-        section_points: Some(k),
-        t_transient: 100.0 * p.mass,
-        t_measured: 1000.0 / 7.0,
-        liouville_mismatch: Some(1e-9 * p.velocity),
-        error: None,
-        ..PointResult::empty(p, &ClassifierSettings::default())
-    }
+    Mosaic.classify(p, &ClassifierSettings::default(), None)
 }
 
 fn opts(dir: &Path, threads: usize) -> RunOptions {
