@@ -8,6 +8,7 @@ mod plot;
 mod shell;
 mod submit;
 mod sweep;
+mod sweep_log;
 mod writer;
 
 use std::process::ExitCode;

@@ -2,14 +2,11 @@
 //! peel-sweep (`peel merge` and `peel slurm` are in `cluster`); the diagram is drawn by
 //! peel-figures once a sweep has run.
 
-use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::Mutex;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use anyhow::Result;
-use indicatif::{ProgressBar, ProgressStyle};
 use peel_figures::diagram;
 use peel_model::Params;
 use peel_sweep::refine::{RefineSummary, Stop};
@@ -22,6 +19,7 @@ use peel_sweep::{
 use serde::Deserialize;
 
 use super::fake;
+use super::sweep_log::SweepLog;
 use crate::cli::{classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, SweepArgs};
 use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelStyle};
 
@@ -118,8 +116,51 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         None => SweepDefinition::from_json_str(QUICK_SWEEP, QUICK_SWEEP_NAME),
     }
     .map_err(sweep_err)?;
-    let threads = threads(a.threads)?;
     let shard = a.shard()?;
+    let opts = run_options(&a, &def, shard)?;
+    let fake = fake::of_flags(&a.fake)?;
+    let total = match shard {
+        Some((s, _)) => peel_sweep::shard::shard_points(&def, s).len(),
+        None => def.len(),
+    };
+    let log = SweepLog::new(a.quiet, total, opts.out_dir.clone());
+    log.line(match shard {
+        Some((s, from)) => format!(
+            "peel sweep: {} shard {s} (from {from}): {} of {} points, fingerprint {} -> {}",
+            def.name,
+            total,
+            def.len(),
+            def.fingerprint(),
+            opts.out_dir.join(s.points_file()).display()
+        ),
+        None => format!(
+            "peel sweep: {} ({} points, fingerprint {}) -> {}",
+            def.name,
+            total,
+            def.fingerprint(),
+            opts.out_dir.display()
+        ),
+    });
+    let result = Runner::new(&def, opts.clone())
+        .classifier(classifier(&fake))
+        .progress(|p: &Progress<'_>| log.on_progress(p))
+        .run();
+    log.finish();
+    let summary = result.map_err(sweep_err)?;
+    match shard {
+        Some((s, _)) => report_shard(&summary, s, &opts.out_dir),
+        None => report_sweep(&summary, &opts.out_dir)?,
+    }
+    print!("{}", summary.table());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The run options of the flags, checked against the definition.
+fn run_options(
+    a: &SweepArgs,
+    def: &SweepDefinition,
+    shard: Option<(Shard, &'static str)>,
+) -> Result<RunOptions> {
     if let (Some((s, from)), true) = (shard, a.force_new) {
         return Err(usage(format!(
             "--force-new cannot be used for shard {s} (from {from}): the other shards share \
@@ -139,143 +180,40 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             _ => {}
         }
     }
-    let fake = fake::of_flags(&a.fake)?;
-    let out_dir = a.out.clone().unwrap_or_else(|| def.default_output());
-    let opts = RunOptions {
-        out_dir: out_dir.clone(),
-        threads,
+    Ok(RunOptions {
+        out_dir: a.out.clone().unwrap_or_else(|| def.default_output()),
+        threads: threads(a.threads)?,
         force_new: a.force_new,
         shard: shard.map(|(s, _)| s),
         level: a.level,
-    };
-    let total = match shard {
-        Some((s, _)) => peel_sweep::shard::shard_points(&def, s).len(),
-        None => def.len(),
-    };
-    let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
-        let pb = ProgressBar::new(total as u64);
-        pb.set_style(
-            ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} points, ETA {eta} {wide_msg}",
-            )
-            .expect("valid template"),
-        );
-        pb.enable_steady_tick(Duration::from_millis(200));
-        pb
-    });
-    let log = |msg: String| match &bar {
-        Some(pb) => pb.println(msg),
-        None => eprintln!("{msg}"),
-    };
-    match shard {
-        Some((s, from)) => log(format!(
-            "peel sweep: {} shard {s} (from {from}): {} of {} points, fingerprint {} -> {}",
-            def.name,
-            total,
-            def.len(),
-            def.fingerprint(),
-            out_dir.join(s.points_file()).display()
-        )),
-        None => log(format!(
-            "peel sweep: {} ({} points, fingerprint {}) -> {}",
-            def.name,
-            total,
-            def.fingerprint(),
-            out_dir.display()
-        )),
+    })
+}
+
+/// What a shard's run did and what to run next.
+fn report_shard(summary: &SweepSummary, s: Shard, out_dir: &Path) {
+    eprintln!(
+        "peel sweep: shard {s}: {} points ({} computed, {} resumed) on {} threads in {}; \
+         wrote {}; when all {} shards are done: peel merge {}",
+        summary.points,
+        summary.computed,
+        summary.resumed,
+        summary.threads,
+        fmt_duration(summary.wall_s_run),
+        out_dir.join(s.points_file()).display(),
+        s.count,
+        out_dir.display()
+    );
+    if let Some(r) = &summary.refine {
+        eprintln!("peel sweep: {}", refine_note(r, Some(s)));
     }
-    let started = Mutex::new(Instant::now());
-    let progress = |p: &Progress<'_>| {
-        let Some(r) = p.last else {
-            if let Some(old) = p.moved_aside {
-                log(format!(
-                    "peel sweep: moved the old {} aside to {}",
-                    out_dir.display(),
-                    old.display()
-                ));
-            }
-            if p.torn_line_dropped {
-                log("peel sweep: dropped a torn last line of points.jsonl (its point is recomputed)".into());
-            }
-            if let Some(k) = p.level {
-                log(format!(
-                    "peel sweep: level {k}: {} points to classify ({} of {} planned so far done)",
-                    p.total - p.done,
-                    p.done,
-                    p.total
-                ));
-            } else if p.resumed > 0 {
-                log(format!(
-                    "peel sweep: resuming, {} of {} points already done",
-                    p.resumed, p.total
-                ));
-            }
-            *started.lock().unwrap_or_else(|e| e.into_inner()) = Instant::now();
-            if let Some(pb) = &bar {
-                pb.set_length(p.total as u64);
-                pb.set_position(p.done as u64);
-                pb.reset_eta();
-                pb.set_message(p.counts.brief());
-            }
-            return;
-        };
-        match &bar {
-            Some(pb) => {
-                pb.set_position(p.done as u64);
-                pb.set_message(p.counts.brief());
-            }
-            None => {
-                let elapsed = started
-                    .lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .elapsed()
-                    .as_secs_f64();
-                let computed = p.done.saturating_sub(p.resumed);
-                let eta = elapsed / computed.max(1) as f64 * (p.total - p.done) as f64;
-                eprintln!(
-                    "peel sweep: [{}/{}] {}: {} ({:.1} s); ETA {}; {}",
-                    p.done,
-                    p.total,
-                    point_label(r.inertia, r.mass, r.velocity, LabelStyle::Exact),
-                    r.class,
-                    r.wall_s,
-                    fmt_duration(eta),
-                    p.counts.brief()
-                );
-            }
-        }
-    };
-    let result = Runner::new(&def, opts)
-        .classifier(classifier(&fake))
-        .progress(progress)
-        .run();
-    if let Some(pb) = &bar {
-        pb.finish_and_clear();
-    }
-    let summary = result.map_err(sweep_err)?;
-    if let Some((s, _)) = shard {
-        eprintln!(
-            "peel sweep: shard {s}: {} points ({} computed, {} resumed) on {} threads in {}; \
-             wrote {}; when all {} shards are done: peel merge {}",
-            summary.points,
-            summary.computed,
-            summary.resumed,
-            summary.threads,
-            fmt_duration(summary.wall_s_run),
-            out_dir.join(s.points_file()).display(),
-            s.count,
-            out_dir.display()
-        );
-        if let Some(r) = &summary.refine {
-            eprintln!("peel sweep: {}", refine_note(r, Some(s)));
-        }
-        print!("{}", summary.table());
-        return Ok(ExitCode::SUCCESS);
-    }
+}
+
+/// Draws the diagram of a finished sweep and says what was written.
+fn report_sweep(summary: &SweepSummary, out_dir: &Path) -> Result<()> {
     if let Some(r) = &summary.refine {
         eprintln!("peel sweep: {}", refine_note(r, None));
     }
-    let files = diagram::draw_dir(&out_dir).map_err(fig_err)?;
+    let files = diagram::draw_dir(out_dir).map_err(fig_err)?;
     eprintln!(
         "peel sweep: {} points ({} computed, {} resumed) on {} threads in {}; wrote {}, {}, {}, {}, {}",
         summary.points,
@@ -289,8 +227,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         files.png.display(),
         html_path(&files)
     );
-    print!("{}", summary.table());
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 /// The page of a diagram, for the log line.
