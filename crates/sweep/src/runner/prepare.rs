@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use peel_model::Params;
 
-use super::RunOptions;
+use super::options::RunOptions;
 use crate::lock::{self, WriterLock};
 use crate::{jsonl, shard, store, PointResult, SweepDefinition, SweepError, SweepSummary};
 

@@ -10,7 +10,7 @@ use peel_model::Params;
 use rayon::prelude::*;
 
 use super::guard::{classify_point, json_safe};
-use super::Progress;
+use super::options::Progress;
 use crate::classifier::Classifier;
 use crate::continuation::lines::walk_line;
 use crate::jsonl::{line_of, Appender};
