@@ -163,12 +163,17 @@ fn outside_the_domain_is_an_error_never_a_nan() {
         check(&tape, y);
         check(&dae, y);
     }
-    // Where 1 - cos θ = 0 (l cos α = R, sin α < 0) the ODE has no value.
+    // Where 1 - cos θ = 0 (l cos α = R, sin α < 0) the ODE has no value: Eqs. (5) and (8)
+    // divide by 1 - cos θ. At α = -acos(R/l) the rounded cos θ is exactly 1 (checked below,
+    // so that the state really is the singular one), and every method must refuse it with
+    // `OutOfDomain` and write nothing, as at v ≤ 0. (One ulp away, 1 - cos θ ≈ 1e-16 and the
+    // equations have huge but finite values: those are inside the domain.)
     let singular = [-(0.1_f64).acos(), 10.0, 0.25, 1.0];
-    let mut dy = [0.0; 4];
-    if tape.rhs_inplace(&singular, &mut dy).is_ok() {
-        assert!(dy.iter().all(|x| x.is_finite()));
-    }
+    let g = geometry(singular[0], &tape.params().constants);
+    assert!(1.0 - g.cos_theta <= f64::EPSILON, "cos θ = {}", g.cos_theta);
+    check(&tape, &singular);
+    check(&dae, &singular);
+    assert_eq!(tape.jacobian_trace(&singular), Err(OutOfDomain));
     // And inside the domain everything is finite.
     let mut dy = [f64::NAN; 4];
     tape.rhs_inplace(&ok, &mut dy).unwrap();
