@@ -156,3 +156,45 @@ fn an_orbit_that_runs_into_v_zero_is_named_so() {
     assert!(t > 0.0 && t < 1e-3, "stopped at t = {t}");
     assert!(r.evidence.chain.last().unwrap().contains("runs into v = 0"));
 }
+
+/// (1e-4, 1e-2, 4), the cheapest of the seven multistable points of results/paper-fig5
+/// (8.4 s of the record's wall time with three starts): from the fixed point the orbit
+/// settles on a one-crossing cycle of period 0.0076458 s, from a slip on a two-crossing cycle
+/// of period 0.058458 s, both stable. The reference periods are an independent run at every
+/// tolerance divided by 10 (rtol 1e-9, atol 1e-11, tangent 1e-7:
+/// results/paper/convergence/multistart/ms-0.0001-0.01-4.0.json), 0.007645760604674 and
+/// 0.058457816209042 s; the record at rtol 1e-8 is within 3.2e-9 of them (relative), and the
+/// bound, 1e-7, allows thirty times that. The record's transients end at 100 s (five windows
+/// of 20 s); windows of 5 s reach the same two cycles in a quarter of the time.
+#[test]
+fn two_starts_reach_two_cycles_at_a_multistable_point() {
+    let s = ClassifierSettings {
+        starts: vec![StartKind::FixedPoint, StartKind::Slip],
+        window_s: 5.0,
+        ..ClassifierSettings::default()
+    };
+    let r = classify(&Params::new(1e-4, 1e-2, 4.0).unwrap(), &s);
+    show(&r);
+    assert_eq!(r.class, Class::Multistable, "{:?}", r.error);
+    assert_eq!(r.attractors.len(), 2, "{:?}", r.attractors);
+    let want = [
+        (StartKind::FixedPoint, 0.007_645_760_604_674, 1),
+        (StartKind::Slip, 0.058_457_816_209_042, 2),
+    ];
+    for (a, (start, period, crossings)) in r.attractors.iter().zip(want) {
+        assert_eq!(a.starts, [start], "{:?}", a.starts);
+        assert_eq!(a.class, Class::Periodic);
+        assert_eq!(a.section_points, Some(crossings));
+        let p = a.period.expect("a period");
+        assert!(
+            (p / period - 1.0).abs() < 1e-7,
+            "start {start:?}: period {p}, want {period}"
+        );
+        // Stable: every exponent after the exact zero is negative.
+        assert!(
+            a.exponents[1..].iter().all(|&l| l < 0.0),
+            "{:?}",
+            a.exponents
+        );
+    }
+}
