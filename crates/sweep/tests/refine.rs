@@ -410,23 +410,47 @@ fn refinement_changes_the_fingerprint_and_a_grid_keeps_its_own() {
     .unwrap();
     assert_ne!(refined.fingerprint(), grid.fingerprint());
     assert_eq!(refined.points(), grid.points(), "level 0 is the grid");
-    // The committed results of a grid still carry the fingerprint their definition gives.
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../results/paper-fig5");
+    // The committed results of a grid still carry the fingerprint their definition gives:
+    // their sweep.json, copied to the fixture (`cp results/paper-fig5/sweep.json
+    // tests/fixtures/paper-fig5/`) so that a change of the fingerprint shows here without an
+    // hour's regeneration of the grid.
+    let dir = fixtures().join("paper-fig5");
     let sf = read_sweep_file(&dir).unwrap();
     let def = SweepDefinition::from_json_str(&sf.definition.to_string(), "sweep.json").unwrap();
     assert_eq!(def.fingerprint(), sf.fingerprint);
 }
 
+/// The repository's test fixtures: small files cut from the committed results.
+fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures")
+}
+
+/// The committed refined example against its definition, from a fixture cut from
+/// results/refine-example: its sweep.json and summary.json as they are, and each point's
+/// class (`jq -r '[.inertia, .mass, .velocity, .class] | @tsv'
+/// results/refine-example/points.jsonl > tests/fixtures/refine-example/classes.tsv`), which
+/// is all a plan reads of a point outside the multistable class.
 #[test]
 fn the_committed_example_is_its_definition_refined() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let def = SweepDefinition::from_file(root.join("sweeps/refine-example.json")).unwrap();
-    let dir = root.join("results/refine-example");
+    let dir = fixtures().join("refine-example");
     assert_eq!(
         read_sweep_file(&dir).unwrap().fingerprint,
         def.fingerprint()
     );
-    let points = read_points(&dir.join(POINTS_FILE)).unwrap();
+    let points: Vec<PointResult> = fs::read_to_string(dir.join("classes.tsv"))
+        .unwrap()
+        .lines()
+        .map(|line| {
+            let f: Vec<&str> = line.split('\t').collect();
+            let x = |i: usize| f[i].parse::<f64>().unwrap();
+            let class: Class = serde_json::from_value(serde_json::json!(f[3])).unwrap();
+            assert_ne!(class, Class::Multistable, "{line}: needs its attractors");
+            result(&Params::new(x(0), x(1), x(2)).unwrap(), class)
+        })
+        .collect();
+    assert_eq!(points.len(), 25);
     // The levels planned again from the committed results are the ones they hold.
     let plan = Plan::new(&def, &points.iter().cloned().collect::<Known>());
     assert_eq!(plan.stop, Stop::Finest);
