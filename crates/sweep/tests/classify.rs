@@ -2,6 +2,8 @@
 //! the evidence a verdict must carry. Release-mode speed needed: `cargo test --profile ci`.
 //! The full runs at (1e-2, 1e-4, 4) are `#[ignore]`d (`just test-long`).
 
+mod common;
+
 use peel_model::Params;
 use peel_sweep::{classify, Class, ClassifierSettings, ExponentKind, PointResult};
 
@@ -105,14 +107,15 @@ fn unresolved_floquet_exponents_are_bounds() {
     assert!(p.liouville.consistent);
 }
 
-/// Paper, Fig. 3(b),(e): (1e-2, 0.1, 1) is chaotic with λ1 ≈ 4.4 1/s; the zero is exact, the
-/// 0–1 test and the spectrum agree, the tangent map's defect is at the tolerance's level and
-/// the re-check at rtol/10 gives the same class.
+/// Paper, Fig. 3(b),(e): (1e-2, 0.1, 1) is chaotic with λ1 ≈ 4.4 1/s (here: the reference
+/// of a run at rtol 1e-10 within 4 standard errors of the classifier's 200-s estimate, ±0.45
+/// 1/s, see `common`); the zero is exact, the 0–1 test and the spectrum agree, the tangent
+/// map's defect is at the tolerance's level and the re-check at rtol/10 gives the same class.
 #[test]
 fn paper_chaotic_point_with_its_evidence() {
     let r = run(1e-2, 0.1, 1.0);
     assert_eq!(r.class, Class::Chaotic, "{r:?}");
-    assert!((r.exponents[0] - 4.4).abs() < 0.5, "{:?}", r.exponents);
+    common::chaotic_lambda1_agrees(r.exponents[0], r.t_measured).unwrap();
     let z = r
         .exponent_kinds
         .iter()

@@ -4,6 +4,8 @@
 //! cycle, the same exponents within their error bars. Release speed: `cargo test --profile
 //! ci`.
 
+mod common;
+
 use peel_lyapunov::Integrator;
 use peel_model::Params;
 use peel_sweep::{classify, Class, ClassifierSettings, PointResult};
@@ -42,13 +44,16 @@ fn ndf_classifier_finds_the_same_cycle() {
 
 /// (1e-2, 0.1, 1): chaotic (the paper's Fig. 3, λ1 ≈ 4.4 1/s); the Rosenbrock classifier
 /// measures λa = 4.44, λb = 0.16 at 200 s. On the NDF: chaotic again, confirmed by the re-check
-/// at rtol/10 and by both second indicators, λa within its half-width of 4.4.
+/// at rtol/10 and by both second indicators, λa within 4 standard errors of its horizon of
+/// the Rosenbrock reference at rtol 1e-10 (`common`: ±0.45 1/s at 200 s, where the
+/// classifier's own half-width, z = 5.4 of its standard errors, is ±0.85).
 #[test]
 fn ndf_classifier_finds_the_chaotic_point() {
     let r = ndf(1e-2, 0.1, 1.0);
     assert_eq!(r.class, Class::Chaotic, "{r:?}");
     let look = r.evidence.exponents.as_ref().unwrap().looks.last().unwrap();
     let (la, half) = (look.exponents[0], look.bounds[0]);
-    assert!((la - 4.4).abs() < half, "λa = {la} ± {half}");
+    eprintln!("λa = {la} ± {half} at t = {}", look.t);
+    common::chaotic_lambda1_agrees(la, look.t).unwrap();
     assert!(r.evidence.recheck.as_ref().unwrap().agrees);
 }
