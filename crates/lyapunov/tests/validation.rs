@@ -305,9 +305,27 @@ fn tape_chaotic_point_leading_exponent_is_the_papers() {
     );
 }
 
-/// Full spectrum at the chaotic point with the measured zero: Liouville holds to 1e-3, one
-/// exponent is within three standard errors of zero, and λ1 > 3. The fourth (fast, ≈ −2e4
-/// 1/s) column is what makes this expensive; 60 s measured.
+/// λ1 at (1e-2, 0.1, 1) and its error, from an independent run at a tighter tolerance:
+/// `peel lyapunov -I 1e-2 -m 0.1 -V 1 -k 2 --rtol 1e-10 --atol 1e-12 --tangent-tol 1e-9
+/// --t-end 1000` (the zero exact, 20 blocks) gave λ1 = 4.3885 ± 0.0458 1/s
+/// (results/paper/convergence/E-zero-k2-rtol10.lyapunov.json; 2000 s at rtol 1e-8 gave
+/// 4.3778 ± 0.0360, within 0.3σ).
+const CHAOTIC_LAMBDA1: (f64, f64) = (4.3885, 0.0458);
+
+/// The standard error of a `t`-second estimate of λ1 at the chaotic point: the reference's,
+/// scaled by sqrt(1000 / t) (the error of a chaotic average falls as T^(-1/2); the committed
+/// running estimates fall as T^(-0.51), results/paper/REPRODUCTION.md, claim 1).
+fn chaotic_stderr(t: f64) -> f64 {
+    CHAOTIC_LAMBDA1.1 * (1000.0 / t).sqrt()
+}
+
+/// Full spectrum at the chaotic point with the zero exact: the flow direction's exponent is
+/// 0 exactly, and it stands where the sorted measured exponents put it; the tangent map
+/// carries the flow direction onto itself to the tolerance's level (the flow defect, the
+/// rate the zero would have if it were measured); Liouville holds to 1e-5; λ1 is the
+/// reference's within 4 standard errors of a 20-s estimate (below). The fourth (fast, ≈ −2e4
+/// 1/s) column is what makes this expensive: it takes about 1e5 steps per second of orbit,
+/// so only 20 s are measured.
 #[test]
 fn tape_chaotic_point_full_spectrum_invariants() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
@@ -317,28 +335,52 @@ fn tape_chaotic_point_full_spectrum_invariants() {
         k: 4,
         transient: 50.0,
         tangent_transient: 5.0,
-        t_measure: 60.0,
-        n_blocks: 12,
-        zero: ZeroMode::Measured,
+        t_measure: 20.0,
+        n_blocks: 10,
         ..Settings::default()
     };
     let sp = spectrum(&m, &Config::default(), 0.0, y0, &s, None).unwrap();
     eprintln!(
-        "{:?} ± {:?}, mismatch {:?}",
-        sp.exponents, sp.stderr, sp.liouville_mismatch
+        "{:?} ± {:?}, zero at {:?}, mismatch {:?}, defect {:?}",
+        sp.exponents, sp.stderr, sp.zero_index, sp.liouville_mismatch, sp.flow_defect
     );
+    // Σ log|R_jj| = ∫ trace J dt holds for the computed tangent map up to the tangent
+    // columns' error (tolerance 1e-6); measured: 9.1e-7, over 20 s as over 60 s.
     assert!(
-        sp.liouville_mismatch.unwrap() < 1e-3,
+        sp.liouville_mismatch.unwrap() < 1e-5,
         "{:?}",
         sp.liouville_mismatch
     );
-    let zero = (0..4).any(|j| sp.exponents[j].abs() < 3.0 * sp.stderr[j]);
+    // The zero is inserted after the positive measured exponents: λ1 > 0 always, and λ2
+    // (+0.17 ± 0.04 over 2000 s, claim 1' of REPRODUCTION.md) may come out of either sign
+    // over 20 s, so the zero is second or third; the others are measured, never 0.
+    let z = sp.zero_index.expect("the exact zero");
+    assert!(z == 1 || z == 2, "zero at {z}: {:?}", sp.exponents);
+    assert_eq!((sp.exponents[z], sp.stderr[z]), (0.0, 0.0));
     assert!(
-        zero,
-        "no exponent within 3σ of zero: {:?} ± {:?}",
-        sp.exponents, sp.stderr
+        sp.exponents[..z].iter().all(|&l| l > 0.0),
+        "{:?}",
+        sp.exponents
     );
-    assert!(sp.exponents[0] > 3.0, "λ1 = {}", sp.exponents[0]);
+    assert!(
+        sp.exponents[z + 1..].iter().all(|&l| l < 0.0),
+        "{:?}",
+        sp.exponents
+    );
+    // The zero's honesty: the computed tangent map must carry f(y) onto f(y(t)). At rtol
+    // 1e-8 its rate over 2000 s was 1.7e-6 1/s (E-zero-k2.lyapunov.json) and 3.3e-8 at rtol
+    // 1e-10; 1e-4 1/s is a hundredth of the 0.01 1/s the classifier calls zero.
+    let d = sp.flow_defect.expect("a flow defect with the zero exact");
+    assert!(d.rate.abs() < 1e-4 && d.max_relative < 1e-4, "{d:?}");
+    // 4 standard errors of the difference: ±1.31 1/s over 20 s.
+    let (want, se_ref) = CHAOTIC_LAMBDA1;
+    let tol = 4.0 * chaotic_stderr(sp.t_measured).hypot(se_ref);
+    assert!(
+        (sp.exponents[0] - want).abs() < tol,
+        "λ1 = {} ± {}, want {want} ± {tol}",
+        sp.exponents[0],
+        sp.stderr[0]
+    );
 }
 
 /// Paper, Fig. 4(b),(d): at (1e-2, 0.1, 4) a simple limit cycle. QR with the measured zero: λ1

@@ -166,8 +166,9 @@ fn outside_the_domain_is_an_error_never_a_nan() {
     // Where 1 - cos θ = 0 (l cos α = R, sin α < 0) the ODE has no value: Eqs. (5) and (8)
     // divide by 1 - cos θ. At α = -acos(R/l) the rounded cos θ is exactly 1 (checked below,
     // so that the state really is the singular one), and every method must refuse it with
-    // `OutOfDomain` and write nothing, as at v ≤ 0. (One ulp away, 1 - cos θ ≈ 1e-16 and the
-    // equations have huge but finite values: those are inside the domain.)
+    // `OutOfDomain` and write nothing, as at v ≤ 0. (From 1e-8 rad away on, the rounded
+    // 1 - cos θ is 1e-16 or more and the equations have huge but finite values: inside the
+    // domain.)
     let singular = [-(0.1_f64).acos(), 10.0, 0.25, 1.0];
     let g = geometry(singular[0], &tape.params().constants);
     assert!(1.0 - g.cos_theta <= f64::EPSILON, "cos θ = {}", g.cos_theta);
