@@ -10,8 +10,10 @@ from typing import Any, Dict, List
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-#: A committed results directory (regenerated from time to time: tests read it generically).
-FIG5 = REPO / "results" / "paper-fig5"
+#: Ten points of the committed results/paper-fig5 (whose regeneration takes an hour), cut
+#: from it with its definition and summarised by `peel diagram`; see
+#: tests/fixtures/README.md for the commands.
+FIG5 = REPO / "tests" / "fixtures" / "paper-fig5"
 
 
 def peel_bin() -> Path:

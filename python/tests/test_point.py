@@ -11,7 +11,7 @@ import pytest
 
 import peel
 from peel import _native
-from conftest import FIG5, cli, jsonl
+from conftest import cli, jsonl
 
 
 def test_periodic_point_as_the_readme_says():
@@ -86,10 +86,13 @@ def test_lyapunov_equals_the_cli():
     assert "history" not in peel.lyapunov(1e-2, 0.1, 1, **args)
 
 
-def test_classify_returns_a_points_line():
+def test_classify_returns_a_points_line(tmp_path):
     r = peel.classify(1e-2, 0.1, 6)
-    line = jsonl(FIG5 / "points.jsonl")[0]
-    assert r.keys() == line.keys()
+    # A line as a sweep writes it (two fixed points: a second's work), not a committed one,
+    # which keeps the keys of the code that computed it.
+    d = {"name": "line", "axes": {"inertia": [1e-2], "mass": [0.1], "velocity": [0.3, 6]}}
+    peel.sweep(d, out=tmp_path / "r")
+    assert r.keys() == jsonl(tmp_path / "r" / "points.jsonl")[0].keys()
     ref = json.loads(cli("classify", "-I", "1e-2", "-m", "0.1", "-V", "6", "--json").stdout)
     for k in ("wall_s",):
         r.pop(k), ref.pop(k)
