@@ -1,6 +1,6 @@
 //! Reading JSON input files with errors that name the file and the field: the helpers
 //! behind the sweep definition ([`crate::definition`]), its axes ([`crate::axis`]) and
-//! classifier settings files ([`crate::settings`]).
+//! classifier settings files ([`crate::record`]).
 
 use std::path::Path;
 

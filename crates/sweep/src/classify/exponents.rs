@@ -25,13 +25,13 @@ use peel_model::TapeModel;
 use peel_solver::events::{Direction, EventDetector};
 use peel_solver::{Bdf, Config, Rodas, StepOutcome, TangentFlow};
 
-use super::evidence::{ExponentEvidence, Look};
 use super::section::Section;
 use super::student_t::critical_value;
 use super::transient::Reached;
 use super::verdict::exponents_class;
 use super::Ctx;
-use crate::{Class, ClassifierSettings, ClassifyError};
+use crate::record::{ClassifierSettings, ExponentEvidence, Look};
+use crate::{Class, ClassifyError};
 
 /// What the measurement found.
 pub(super) struct Measured {

@@ -24,12 +24,10 @@
 //! as `undecided` with the reason.
 
 pub mod attractors;
-mod evidence;
 mod exponents;
 mod multistart;
 mod periodic;
 mod section;
-mod settings;
 mod stability;
 mod starts;
 mod student_t;
@@ -43,19 +41,18 @@ use peel_lyapunov::Floquet;
 use peel_model::{Params, Stability, TapeModel};
 use peel_solver::{Config, Stats};
 
-pub use attractors::{Fingerprint, Placed, Survey};
-pub use evidence::{
-    Evidence, ExponentEvidence, Indication, IndicatorEvidence, Look, PeriodEvidence,
-    RecheckEvidence, StabilityEvidence, TransientEvidence,
+pub use crate::record::{
+    ClassifierSettings, Evidence, ExponentEvidence, Fingerprint, Indication, IndicatorEvidence,
+    Look, PeriodEvidence, RecheckEvidence, StabilityEvidence, StartKind, TransientEvidence, Trend,
 };
-pub use settings::ClassifierSettings;
-pub use starts::StartKind;
+pub use attractors::{Placed, Survey};
 
 pub use student_t::critical_value;
 pub use verdict::exponents_class;
-pub use windows::{Trend, WindowStats, STAT_NAMES};
+pub use windows::{WindowStats, STAT_NAMES};
 
-use crate::{Class, ClassifyError, ExponentKind, PointResult};
+use crate::record::{ExponentKind, PointResult};
+use crate::{Class, ClassifyError};
 use exponents::{Measured, Watch};
 use section::Section;
 use transient::Reached;

@@ -16,12 +16,12 @@
 
 use peel_model::Stability;
 
-use super::attractors::{Fingerprint, Placed, Survey};
-use super::starts::{self, StartKind};
+use super::attractors::{Placed, Survey};
+use super::starts;
 use super::windows;
 use super::{decide, settle, Ctx, Settled};
-use crate::result::Attractor;
-use crate::{Class, ClassifyError, PointResult};
+use crate::record::{Attractor, Fingerprint, PointResult, StartKind};
+use crate::{Class, ClassifyError};
 
 /// Classify from every start into `r`.
 pub(super) fn run(

@@ -10,9 +10,9 @@
 use peel_lyapunov::{floquet, Floquet};
 use peel_solver::events::Direction;
 
-use super::evidence::PeriodEvidence;
 use super::section::Section;
 use super::Ctx;
+use crate::record::PeriodEvidence;
 use crate::{Class, ClassifyError};
 
 /// The reason a computed cycle is not accepted, if any.

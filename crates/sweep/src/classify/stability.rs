@@ -17,8 +17,8 @@
 use peel_model::Stability;
 use peel_solver::{Rodas, StepOutcome};
 
-use super::evidence::StabilityEvidence;
 use super::Ctx;
+use crate::record::StabilityEvidence;
 use crate::ClassifyError;
 
 /// What the stage found.

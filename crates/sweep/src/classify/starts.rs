@@ -12,40 +12,8 @@
 //! window) they fall back to `v = 10 V` and `v = V/10` at the fixed point's force.
 
 use peel_model::{PeelForce, TapeModel};
-use schemars::JsonSchema;
-use serde::{Deserialize, Serialize};
 
-/// A start of a point's runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum StartKind {
-    /// The fixed point with `v` raised by `perturb`.
-    FixedPoint,
-    /// Just after the stick-to-slip jump of a relaxation cycle.
-    Slip,
-    /// Just after the slip-to-stick jump.
-    Stick,
-    /// A given state: a continuation's neighbour's final state.
-    Seed,
-    /// In a continuation sweep's record: the up leg's seed (the lower neighbour's final
-    /// state) …
-    Up,
-    /// … and the down leg's (the upper neighbour's).
-    Down,
-}
-
-impl StartKind {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            StartKind::FixedPoint => "fixed_point",
-            StartKind::Slip => "slip",
-            StartKind::Stick => "stick",
-            StartKind::Seed => "seed",
-            StartKind::Up => "up",
-            StartKind::Down => "down",
-        }
-    }
-}
+use crate::record::StartKind;
 
 /// The force's local maximum and minimum `(v_max, v_min)` at this `V`, if it has both:
 /// sign changes of `∂f/∂v` on a log grid over 1e-6…1e3 m/s, refined by bisection.

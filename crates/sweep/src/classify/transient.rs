@@ -11,10 +11,10 @@ use peel_lyapunov::Integrator;
 use peel_solver::events::{Direction, EventDetector};
 use peel_solver::{Bdf, Rodas, StepOutcome, TangentFlow};
 
-use super::evidence::TransientEvidence;
 use super::section::Section;
 use super::windows::Windows;
 use super::Ctx;
+use crate::record::TransientEvidence;
 use crate::ClassifyError;
 
 /// Where the transient ended.

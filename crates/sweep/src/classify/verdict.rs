@@ -19,8 +19,8 @@
 use peel_lyapunov::psd::SpectrumSummary;
 use peel_lyapunov::zero_one::ZeroOne;
 
-use super::evidence::Indication;
-use crate::{Class, ClassifierSettings};
+use crate::record::{ClassifierSettings, Indication};
+use crate::Class;
 
 /// The class the exponents decide, if any (module docs).
 pub fn exponents_class(ex: &[f64], bounds: &[f64], s: &ClassifierSettings) -> Option<Class> {

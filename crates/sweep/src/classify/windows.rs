@@ -15,11 +15,10 @@
 //! accelerates (a line's residuals would take the acceleration for noise), and a chaotic
 //! attractor's window-to-window noise is not taken for a trend.
 
-use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::attractors::Fingerprint;
 use super::student_t::critical_value;
+use crate::record::{Fingerprint, Trend};
 
 /// The statistics a window records, by name.
 pub const STAT_NAMES: [&str; NSTAT] = [
@@ -47,17 +46,6 @@ pub struct WindowStats {
     /// The same over the window's two halves in time: their difference measures the
     /// statistics' sampling noise without the trend across windows.
     pub halves: [[f64; NSTAT]; 2],
-}
-
-/// The trend test's result over some windows.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-pub struct Trend {
-    pub stationary: bool,
-    /// The statistic whose drift is largest against what is allowed, with that drift and
-    /// the allowance.
-    pub worst: String,
-    pub drift: f64,
-    pub allowed: f64,
 }
 
 #[derive(Debug, Clone, Default)]

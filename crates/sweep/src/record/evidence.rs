@@ -7,7 +7,6 @@ use peel_lyapunov::{FloquetLiouville, FlowDefect};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::windows::Trend;
 use crate::Class;
 
 /// Everything the stages found; a stage that did not run leaves its entry out.
@@ -69,6 +68,17 @@ pub struct TransientEvidence {
     pub trend: Option<Trend>,
     /// Times (s) at which the measurement found the attractor changed and started again.
     pub restarts: Vec<f64>,
+}
+
+/// The trend test's result over some windows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Trend {
+    pub stationary: bool,
+    /// The statistic whose drift is largest against what is allowed, with that drift and
+    /// the allowance.
+    pub worst: String,
+    pub drift: f64,
+    pub allowed: f64,
 }
 
 /// A period in the section and the Floquet analysis of the cycle.

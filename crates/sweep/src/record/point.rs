@@ -7,8 +7,8 @@ use peel_solver::Stats;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::classify::{Evidence, Fingerprint, StartKind};
-use crate::{Class, ClassifierSettings, ClassifyError, ErrorKind};
+use super::{ClassifierSettings, Evidence, Fingerprint, StartKind};
+use crate::{Class, ClassifyError, ErrorKind};
 
 /// What an entry of `exponents` is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
