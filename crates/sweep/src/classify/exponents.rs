@@ -25,11 +25,11 @@ use peel_model::TapeModel;
 use peel_solver::events::{Direction, EventDetector};
 use peel_solver::{Bdf, Config, Rodas, StepOutcome, TangentFlow};
 
+use super::ctx::Ctx;
 use super::section::Section;
 use super::student_t::critical_value;
 use super::transient::Reached;
 use super::verdict::exponents_class;
-use super::Ctx;
 use crate::record::{ClassifierSettings, ExponentEvidence, Look};
 use crate::{Class, ClassifyError};
 

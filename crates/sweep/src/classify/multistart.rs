@@ -17,9 +17,10 @@
 use peel_model::Stability;
 
 use super::attractors::{Placed, Survey};
+use super::ctx::Ctx;
+use super::pipeline::{decide, settle, Settled};
 use super::starts;
 use super::windows;
-use super::{decide, settle, Ctx, Settled};
 use crate::record::{Attractor, Fingerprint, PointResult, StartKind};
 use crate::{Class, ClassifyError};
 

@@ -10,8 +10,8 @@
 use peel_lyapunov::{floquet, Floquet};
 use peel_solver::events::Direction;
 
+use super::ctx::Ctx;
 use super::section::Section;
-use super::Ctx;
 use crate::record::PeriodEvidence;
 use crate::{Class, ClassifyError};
 

@@ -17,7 +17,7 @@
 use peel_model::Stability;
 use peel_solver::{Rodas, StepOutcome};
 
-use super::Ctx;
+use super::ctx::Ctx;
 use crate::record::StabilityEvidence;
 use crate::ClassifyError;
 

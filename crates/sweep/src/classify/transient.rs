@@ -11,9 +11,9 @@ use peel_lyapunov::Integrator;
 use peel_solver::events::{Direction, EventDetector};
 use peel_solver::{Bdf, Rodas, StepOutcome, TangentFlow};
 
+use super::ctx::Ctx;
 use super::section::Section;
 use super::windows::Windows;
-use super::Ctx;
 use crate::record::TransientEvidence;
 use crate::ClassifyError;
 
