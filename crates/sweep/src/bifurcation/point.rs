@@ -5,7 +5,7 @@ use peel_model::TapeModel;
 use peel_solver::events::{Direction, EventDetector};
 use peel_solver::{Config, Rodas, StepOutcome};
 
-use super::{Band, BifurcationDef, BifurcationPoint};
+use super::format::{Band, BifurcationDef, BifurcationPoint};
 use crate::continuation::Step;
 
 /// The largest number of distinct section values told apart; more is `distinct: null`.
