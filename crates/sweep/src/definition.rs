@@ -41,7 +41,7 @@ pub use crate::axis::{Axis, Range, MAX_AXIS_VALUES};
 use crate::bifurcation::ParamAxis;
 use crate::fields::{field_err, no_unknown, object, parse_json, read_text, type_name};
 use crate::record::parse_settings;
-use crate::refine::{parse_refine, Refine};
+use crate::refine::spec::{parse_refine, Refine};
 use crate::{ClassifierSettings, SweepError};
 
 /// The most points a sweep may have.

@@ -13,7 +13,8 @@
 //! - `step`: what a run (or a shard, one level at a time) classifies next, and
 //!   `run_levels`, the loop over levels the runner hands its classifier to, so a killed
 //!   run resumes at the level it was in.
-//! - `spec`: reading the `refine` object of a definition.
+//! - `spec`: reading the `refine` object of a definition; the definition uses it alone,
+//!   the rest of `refine` uses the definition.
 //!
 //! Everything a level needs is in the points files, so a refined sweep resumes, shards and
 //! merges like a grid: a shard's part of each level is dealt by expected cost, and
@@ -22,7 +23,7 @@
 pub mod lattice;
 pub mod plan;
 mod rule;
-mod spec;
+pub(crate) mod spec;
 mod step;
 
 pub use lattice::{Cell, Key, Lattice, Node};
@@ -30,5 +31,4 @@ pub use plan::{record_key, Known, Plan, RefineSummary, Stop};
 pub use rule::{same_region, splits};
 pub use spec::{Refine, MAX_LEVELS, REFINED_AXES};
 
-pub(crate) use spec::parse_refine;
 pub(crate) use step::{run_levels, Batch};

@@ -1,4 +1,6 @@
-//! The `refine` object of a sweep definition ([`Refine`]) and how it is read.
+//! The `refine` object of a sweep definition ([`Refine`]) and how it is read. The definition
+//! reads it through this file, which uses nothing of the definition (only `axis` and
+//! `fields`), while the rest of `refine` works on a read definition.
 
 use std::path::Path;
 
@@ -6,8 +8,9 @@ use schemars::JsonSchema;
 use serde::Serialize;
 use serde_json::Value;
 
+use crate::axis::Axis;
 use crate::fields::{field_err, no_unknown, object, render, type_name};
-use crate::{Axis, SweepError};
+use crate::SweepError;
 
 /// The most refinement levels: each level halves the spacing, so 10 levels are 1/1024 of
 /// the coarse spacing, far below what the classifier resolves.
