@@ -53,10 +53,17 @@ pub struct Spectrum {
     pub flow_defect: Option<FlowDefect>,
     pub stats: Stats,
     #[serde(skip_serializing_if = "Vec::is_empty", default)]
-    pub history: Vec<crate::HistoryPoint>,
+    pub history: Vec<HistoryPoint>,
     /// State at the end of the run.
     pub final_state: Vec<f64>,
     pub final_t: f64,
+}
+
+/// One running estimate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HistoryPoint {
+    pub t: f64,
+    pub exponents: Vec<f64>,
 }
 
 /// The measured columns' rates and errors as the reported list: sorted descending, with the

@@ -1,5 +1,24 @@
 //! # peel-lyapunov: Lyapunov spectra by QR of the tangent flow, and Floquet exponents
 //!
+//! Lyapunov exponents along a trajectory of a `peel_solver` problem, with honest errors and
+//! the flow's zero exact; Floquet exponents of a cycle; the second indicators of chaos.
+//!
+//! ## Map
+//! - [`Tracker`] (`tracker.rs`): incremental: state + tangents, QR, running sums, block means
+//!   ([`Blocks`]; the running totals at their boundaries are [`marks`]' [`Mark`]s); used by
+//!   the classifier to stop as soon as the evidence suffices. Generic over the integrator
+//!   ([`peel_solver::TangentFlow`]): Rodas, or the NDF, whose columns carry a history that
+//!   each QR recombines by `R⁻¹` ([`Integrator`] in the settings).
+//! - [`spectrum`](crate::spectrum()) (`spectrum.rs`): a whole run (transient, tangent
+//!   transient, measurement) with its [`Settings`], watched through [`Progress`] →
+//!   [`Spectrum`] (`estimate.rs`: the exponents and their errors, the [`ZeroMode`], the
+//!   [`FlowDefect`] of the tangent map, the [`HistoryPoint`]s of the running estimate).
+//! - [`floquet`](crate::floquet()) (`floquet.rs`) → [`Floquet`], with its
+//!   [`FloquetLiouville`] check.
+//! - The second indicators: [`zero_one`] (the 0–1 test) and [`psd`] (Welch's power spectrum).
+//! - [`kaplan_yorke`] (`kaplan_yorke.rs`); [`qr::qr_in_place`]; [`LyapunovError`], the
+//!   crate's one error type (`error.rs`, below every file that can fail).
+//!
 //! Along a trajectory of `y' = f(y)` the tangent columns `Y = (δ_1 … δ_k)` obey the
 //! variational equation `Y' = J(y) Y`. Every `τ` (down to every step) they are
 //! re-orthonormalised, `Y = Q R` (Householder), and
@@ -21,20 +40,11 @@
 //! For a periodic orbit the Floquet exponents `log|μ_i|/T`, with `μ_i` the eigenvalues of
 //! the monodromy matrix `Y(T)`, `Y(0) = I`, are exact and far cheaper ([`floquet`]).
 //!
-//! ## Map
-//! - [`Tracker`] (`tracker.rs`): incremental: state + tangents, QR, running sums, block means;
-//!   used by the classifier to stop as soon as the evidence suffices. Generic over the
-//!   integrator ([`peel_solver::TangentFlow`]): Rodas, or the NDF, whose columns carry a
-//!   history that each QR recombines by `R⁻¹` ([`Integrator`] in the settings).
-//! - [`spectrum`](crate::spectrum()) (`spectrum.rs`): a whole run (transient, tangent
-//!   transient, measurement) with its [`Settings`] → [`Spectrum`].
-//! - [`floquet`](crate::floquet()) (`floquet.rs`) → [`Floquet`].
-//! - [`kaplan_yorke`] (`kaplan_yorke.rs`); [`qr::qr_in_place`]; [`LyapunovError`].
-//!
 //! Everything that integrates tangents on Rodas needs the Jacobian's derivative
 //! ([`peel_solver::JacobianDerivative`]; the coupling of its stages); the NDF's staggered
 //! corrector needs only the Jacobian.
 
+mod error;
 mod estimate;
 mod floquet;
 mod flow_defect;
@@ -48,29 +58,11 @@ mod trace;
 mod tracker;
 pub mod zero_one;
 
-pub use estimate::{Spectrum, ZeroMode};
+pub use error::LyapunovError;
+pub use estimate::{HistoryPoint, Spectrum, ZeroMode};
 pub use floquet::{floquet, Floquet, FloquetLiouville};
 pub use flow_defect::FlowDefect;
 pub use kaplan_yorke::kaplan_yorke;
 pub use marks::Mark;
-pub use spectrum::{spectrum, HistoryPoint, Integrator, Progress, Settings};
+pub use spectrum::{spectrum, Integrator, Progress, Settings};
 pub use tracker::{initial_tangents, Blocks, Tracker};
-
-use peel_solver::SolverError;
-use serde::Serialize;
-
-/// Errors of this crate.
-#[derive(Debug, Clone, PartialEq, thiserror::Error, Serialize)]
-pub enum LyapunovError {
-    #[error(transparent)]
-    Solver(#[from] SolverError),
-    #[error("invalid Lyapunov setting `{field}`: {reason}")]
-    InvalidSettings { field: &'static str, reason: String },
-    #[error("no crossing of the Poincaré section within {t_max} s (after t = {t})")]
-    NoCrossing { t: f64, t_max: f64 },
-    #[error(
-        "the flow vanishes at t = {t} (an equilibrium): the exact zero exponent needs a moving \
-         orbit; measure every exponent instead"
-    )]
-    NoFlow { t: f64 },
-}

@@ -1,7 +1,7 @@
 //! A whole spectrum run ([`spectrum`]: transient, tangent transient, measurement) and its
 //! [`Settings`]; the result is a [`Spectrum`].
 
-use crate::{LyapunovError, Spectrum, Tracker, ZeroMode};
+use crate::{HistoryPoint, LyapunovError, Spectrum, Tracker, ZeroMode};
 use peel_solver::{
     Bdf, Config, JacobianDerivative, Rodas, SolverError, Stats, StepOutcome, TangentFlow,
 };
@@ -116,13 +116,6 @@ impl Settings {
         }
         Ok(())
     }
-}
-
-/// One running estimate.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct HistoryPoint {
-    pub t: f64,
-    pub exponents: Vec<f64>,
 }
 
 /// Progress of a run, for observers.

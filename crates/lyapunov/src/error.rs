@@ -1,0 +1,20 @@
+//! [`LyapunovError`]: the crate's one error type, below everything that can fail.
+
+use peel_solver::SolverError;
+use serde::Serialize;
+
+/// Errors of this crate.
+#[derive(Debug, Clone, PartialEq, thiserror::Error, Serialize)]
+pub enum LyapunovError {
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+    #[error("invalid Lyapunov setting `{field}`: {reason}")]
+    InvalidSettings { field: &'static str, reason: String },
+    #[error("no crossing of the Poincaré section within {t_max} s (after t = {t})")]
+    NoCrossing { t: f64, t_max: f64 },
+    #[error(
+        "the flow vanishes at t = {t} (an equilibrium): the exact zero exponent needs a moving \
+         orbit; measure every exponent instead"
+    )]
+    NoFlow { t: f64 },
+}
