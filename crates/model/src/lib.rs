@@ -2,6 +2,24 @@
 //! a model for peeling of an adhesive tape", Phys. Rev. E (2005), for the integrator in
 //! `peel-solver`.
 //!
+//! # Map of the crate
+//!
+//! - [`Params`], [`Constants`]: one validated parameter point; [`ModelError`] what can be
+//!   wrong with it.
+//! - [`PeelForce`]: `f(·, V)` with the `V`-only terms precomputed; [`peel_force`],
+//!   [`peel_force_dv`], [`peel_force_dv2`] for one-off evaluation.
+//! - [`Geometry`], [`geometry`]: `L` and `θ` at a contact angle.
+//! - [`TapeModel`]: the ODE (4)–(6), (8) as a [`peel_solver::Problem<4>`] with exact
+//!   Jacobian and its derivative ([`peel_solver::JacobianDerivative<4>`]); its fixed point,
+//!   its [`Stability`] (the [`Eigenvalue`]s; the [`unstable_window`] of `V`), and
+//!   [`Observables`].
+//! - [`TapeDae`]: the singular `m → 0` model of the 2004 paper, as an index-1 DAE with mass
+//!   matrix `diag(1,1,1,0)`.
+//! - [`dae_study`]: the study of the paper's Fig. 2, without plotting: the [`folds`] of `f`,
+//!   runs sampled on a time grid, the DAE from a consistent start to its breakdown at a fold,
+//!   and the ODE from the same start; [`StudyError`] its errors.
+//! - [`ALPHA`], [`OMEGA`], [`U`], [`V`]: indices into the state vector.
+//!
 //! # The model
 //!
 //! A roll of radius `R` turns about `O`; the tape is pulled at constant speed `V` by a motor at
@@ -43,22 +61,6 @@
 //! equation arrays that carries a number: the written-out `v̇` is Eq. (8) and the peel force
 //! Eq. (9).
 //!
-//! # Map of the crate
-//!
-//! - [`Params`], [`Constants`]: one validated parameter point; [`ModelError`] what can be
-//!   wrong with it.
-//! - [`PeelForce`]: `f(·, V)` with the `V`-only terms precomputed; [`peel_force`],
-//!   [`peel_force_dv`], [`peel_force_dv2`] for one-off evaluation.
-//! - [`Geometry`], [`geometry`]: `L` and `θ` at a contact angle.
-//! - [`TapeModel`]: the ODE (4)–(6), (8) as a [`peel_solver::Problem<4>`] with exact
-//!   Jacobian, and its Jacobian derivative ([`peel_solver::JacobianDerivative<4>`]), its fixed point and [`Stability`], and [`Observables`].
-//! - [`TapeDae`]: the singular `m → 0` model of the 2004 paper, as an index-1 DAE with mass
-//!   matrix `diag(1,1,1,0)`.
-//! - [`dae_study`]: the study of the paper's Fig. 2, without plotting: the [`folds`] of `f`,
-//!   runs sampled on a time grid, the DAE from a consistent start to its breakdown at a fold,
-//!   and the ODE from the same start; [`StudyError`] its errors.
-//! - [`ALPHA`], [`OMEGA`], [`U`], [`V`]: indices into the state vector.
-//!
 //! Outside the domain (`v <= 0`, non-finite numbers) every [`peel_solver::Problem`] method
 //! returns [`peel_solver::OutOfDomain`] and leaves its output untouched; the integrator
 //! takes that as "shrink the step", so nothing here ever hands it a NaN.
@@ -75,6 +77,7 @@ mod force;
 mod geometry;
 mod ode;
 mod params;
+mod scalar;
 mod stability;
 
 pub use crate::core::{Observables, ALPHA, OMEGA, U, V};
@@ -86,9 +89,5 @@ pub use geometry::{geometry, Geometry};
 pub use ode::TapeModel;
 pub use params::{Constants, Params};
 pub use peel_solver::{JacobianDerivative, OutOfDomain, Problem};
+pub(crate) use scalar::Scalar;
 pub use stability::{unstable_window, Eigenvalue, Stability};
-
-/// The scalars the generic code runs on: `f64` for the fast path and `num-dual`'s vector
-/// duals for derivatives.
-pub(crate) trait Scalar: num_dual::DualNum<Primitive = f64> + Copy {}
-impl<T: num_dual::DualNum<Primitive = f64> + Copy> Scalar for T {}
