@@ -1,40 +1,51 @@
 //! # peel-sweep: classify (I, m, V) points and sweep the I–m plane in parallel
 //!
-//! - [`classify()`]: one point → [`PointResult`] with its [`Class`] and evidence.
-//! - [`bifurcation`]: orbit diagrams along one parameter, walked up and down as a
-//!   continuation, resumable ([`bifurcation::run`]).
-//! - [`continuation`]: walking one parameter up and down, each point seeded by the last
-//!   one's final state ([`classify::classify_seeded`]).
-//! - [`definition`]: [`SweepDefinition`], read from a JSON file; its points and fingerprint.
-//!   [`ClassifierSettings::from_file`] reads a classifier settings file the same way.
-//! - [`store`]: the results directory (`sweep.json`, the points files, atomic rewrites,
-//!   resume with a torn last line tolerated); one writer per points file, by a lock.
-//! - [`runner`]: [`run()`] a definition on a rayon pool, appending each result to a
-//!   resumable `points.jsonl`, then sorting it and writing `summary.json`.
-//! - [`summary`]: [`SweepSummary`] (`summary.json`) and [`ClassCounts`].
-//! - [`refine`]: refined sweeps, level by level where the classes change: the lattice of
-//!   points, the [`refine::Plan`] of levels from the results, the split rule
-//!   ([`refine::same_region`]).
-//! - [`schema`]: the JSON Schemas of definitions, settings, points lines and summaries.
-//! - [`table`]: the points as flattened, typed columns; [`parquet`] writes them to
-//!   `points.parquet` when a sweep or a merge finishes.
-//! - [`shard`]: a deterministic, cost-balanced partition of a sweep into [`Shard`]s (one per
-//!   machine or Slurm array task), and [`merge()`] of their results ([`MergeReport`]).
-//! - [`SweepError`]: what reading, running and writing a sweep can meet;
-//!   [`ClassifyError`]: why a point has no class, recorded as a [`PointError`] by its
-//!   [`ErrorKind`].
+//! Classifies points of the tape model into classes with the evidence for each, and runs
+//! sweeps of them: resumable, sharded over machines, refined where the classes change,
+//! walked as continuations; and orbit diagrams along a line.
 //!
-//! Within the crate a module uses only those below it. At the bottom `class` and `error`,
-//! then `result` (which shares `ClassifierSettings` with `classify`, the one pair that
-//! use each other); `definition` uses its `axis` and `settings` readers (and their
-//! `fields` helpers) and the `refine` object's reader; `refine`'s lattice, rule and plan
-//! use the definition and results, `summary` the plan's summary; `store` the definition,
-//! results and summary; `shard` the store; `refine`'s step the store and the shards;
-//! `merge` the shards, the store, the plan and the `lock`; `continuation` stands alone (the
-//! walk), `bifurcation` uses it and the error type (the definition takes its `ParamAxis`),
-//! `lines` the classifier and the results; `runner` all of them. `table` uses the
-//! results; `parquet` the table and the store; `schema` the definition, results and
-//! summary (the settings' schema is `result`'s, beside the settings every record holds).
+//! # Map
+//!
+//! - Read: [`SweepDefinition`] (its [`Axes`] of [`Axis`] values or [`Range`]s, a
+//!   [`refine::Refine`], a continuation's [`bifurcation::ParamAxis`]; `sweep.json`) and the
+//!   [`ClassifierSettings`] it holds, also a file alone ([`ClassifierSettings::from_file`]).
+//! - Written, the [`record`] types: [`PointResult`] (a `points.jsonl` line) with its [`Class`],
+//!   [`Attractor`]s, [`ExponentKind`]s, [`record::Evidence`] and [`PointError`] (a
+//!   [`ClassifyError`] as recorded, by its [`ErrorKind`]); [`SweepSummary`] (`summary.json`)
+//!   with its [`ClassCounts`].
+//! - Classify: [`classify()`] one point, [`classify::classify_seeded`] from a neighbour's
+//!   final state; [`mod@classify`] is the pipeline of named stages.
+//! - Run: [`run()`] ([`run_with`], [`run_until`], [`run_seeded`]; [`RunOptions`],
+//!   [`Progress`]) a definition on a rayon pool into its results directory ([`store`]),
+//!   resumable; one [`Shard`] per machine, then [`merge()`] ([`MergeReport`]); a refined
+//!   sweep level by level ([`refine::Plan`] on a [`refine::Lattice`]); a continuation sweep's
+//!   lines, each point [`Seeded`] by its neighbour ([`continuation`]).
+//! - Around the results: [`table`] (typed columns), [`parquet`] (`points.parquet`),
+//!   [`schema`] (the JSON Schemas of every file).
+//! - [`bifurcation`]: orbit diagrams along one parameter, [`bifurcation::BifurcationDef`] →
+//!   [`bifurcation::BifurcationPoint`]s, walked up and down as a continuation.
+//! - [`SweepError`]: what reading, running and writing a sweep can meet.
+//!
+//! # Layers
+//!
+//! Within the crate a file uses only files below it; no two use each other. Bottom up:
+//!
+//! - `class` and `error`; `fields` (reading JSON with errors that name the field) on `error`.
+//! - `record`, the file-format types, on those three alone.
+//! - `classify` on `record`. Inside: `ctx` (what the stages share) under the stages, which are
+//!   under `pipeline` (one start's run), under `multistart` (every start), under `point` (the
+//!   entry points).
+//! - `continuation` alone (the walk); `bifurcation` on it, its `format` under its work.
+//! - `axis` on `fields`; `refine`'s `spec` (the refine object's reader) on `axis` and
+//!   `fields`; `definition` on those, the settings reader and `bifurcation`'s `ParamAxis`.
+//! - `refine`'s `rule` on the records. On the definition: `shard`'s partition, `refine`'s
+//!   lattice and plan (which splits cells by the rule and deals its levels by the
+//!   partition); `summary` on the plan's summary; `store` on the records and the summary;
+//!   `shard`'s files on the store; `refine`'s step on the store and the shards. `lock` on
+//!   `error` alone.
+//! - On top: `table` (the records) under `parquet` (and the store); `schema`; `lines` (the
+//!   classifier); `merge` (the shards, the store, the plan, the lock, `parquet`); `runner`
+//!   (the classifier, the lines, the refinement, the shards, the store, the lock, `parquet`).
 //!
 //! Nothing here draws: the phase diagram of a results directory is `peel-figures`' job,
 //! called by the front end after [`run()`] or [`merge()`].
