@@ -34,7 +34,7 @@
 //!   (Hairer's predictive controller of `rodas.f` by default, PI as an option); [`Tol`].
 //! - [`Rodas`]: the integrator: [`Rodas::step`], [`Rodas::integrate_to`],
 //!   [`Rodas::dense_output`], [`Rodas::set_tangents`]; [`Stats`] counts the work. Its code is
-//!   in `solver/` (the step loop, one attempt, the step-size controller, the tangents, the
+//!   in `rodas/` (the step loop, one attempt, the step-size controller, the tangents, the
 //!   dense output), the methods' coefficients ([`Method`]: Rodas4, Rodas5P) and their order
 //!   conditions in `tableau/`.
 //! - [`Bdf`]: a variable-order NDF/BDF (orders 1–5, Shampine & Reichelt 1997) with Jacobian
@@ -55,7 +55,7 @@ pub mod growth;
 pub mod linalg;
 mod problem;
 pub mod problems;
-mod solver;
+mod rodas;
 mod stats;
 mod tableau;
 pub mod tangent_flow;
@@ -64,7 +64,7 @@ pub use bdf::Bdf;
 pub use config::{Config, Controller, Tol};
 pub use error::SolverError;
 pub use problem::{JacobianDerivative, OutOfDomain, Problem};
-pub use solver::{Rodas, StepOutcome};
+pub use rodas::{Rodas, StepOutcome};
 pub use stats::Stats;
 pub use tableau::Method;
 pub use tangent_flow::TangentFlow;
