@@ -1,6 +1,6 @@
 //! The command line (clap), split by command family, and its validation into the settings
 //! the libraries take: a point into `Params`, the constants into `Constants`, the
-//! tolerances into a solver `Config`, each checked once, here.
+//! tolerances into a solver `RodasConfig`, each checked once, here.
 //!
 //! Every option that takes a value accepts a negative number as that value (`-V -1`,
 //! `-I -1e-3`), so that it reaches the check that names the problem, rather than clap taking

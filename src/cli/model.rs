@@ -6,7 +6,7 @@ use clap::{Args, ValueEnum};
 use peel_lyapunov::{Integrator, Settings, ZeroMode};
 use peel_model::dae_study::Grid;
 use peel_model::Params;
-use peel_solver::Config;
+use peel_solver::RodasConfig;
 
 use super::point::{non_negative, perturb, positive, PointArgs, TolArgs};
 use crate::report::UsageError;
@@ -158,7 +158,7 @@ pub struct SimulateRun {
     pub grid: Grid,
     /// Relative raise of `v` at the fixed point, the initial state.
     pub perturb: f64,
-    pub config: Config,
+    pub config: RodasConfig,
 }
 
 impl SimulateArgs {
@@ -195,7 +195,7 @@ impl SimulateArgs {
 #[derive(Debug, Clone)]
 pub struct LyapunovRun {
     pub params: Params,
-    pub config: Config,
+    pub config: RodasConfig,
     pub settings: Settings,
 }
 

@@ -3,7 +3,7 @@
 
 use clap::Args;
 use peel_model::{Constants, Params};
-use peel_solver::{Config, Method};
+use peel_solver::{Method, RodasConfig};
 
 use crate::report::UsageError;
 
@@ -78,10 +78,10 @@ fn parse_method(s: &str) -> Result<Method, String> {
 
 impl TolArgs {
     /// The solver's configuration with these tolerances.
-    pub fn config(&self) -> Result<Config, UsageError> {
+    pub fn config(&self) -> Result<RodasConfig, UsageError> {
         positive("rtol", self.rtol)?;
         non_negative("atol", self.atol)?;
-        Ok(Config::default()
+        Ok(RodasConfig::default()
             .with_method(self.method)
             .with_rtol(self.rtol)
             .with_atol(self.atol))

@@ -5,7 +5,7 @@ use peel_model::dae_study::{
     dae_run, dae_start, ode_from_dae_start, ode_state_at_min_v, DaeComparison, DaeRun, Grid,
 };
 use peel_model::{Params, TapeDae};
-use peel_solver::Config;
+use peel_solver::RodasConfig;
 use serde_json::json;
 
 use crate::plot::{Plot, Scale, Series, Style, BLACK_, PALETTE, RED_};
@@ -46,7 +46,7 @@ struct OdeRuns {
 /// branch to the fold of `f`, where it breaks down. Returns the figure and its numbers.
 pub fn dae_figure(
     plan: &DaePlan,
-    cfg: &Config,
+    cfg: &RodasConfig,
     out: &Output,
 ) -> Result<(Figure, serde_json::Value), FigureError> {
     let p = plan.ode;
@@ -138,7 +138,7 @@ pub fn write_dae(
     out: &Output,
     stem: &str,
     plan: &DaePlan,
-    cfg: &Config,
+    cfg: &RodasConfig,
 ) -> Result<(), FigureError> {
     let (fig, numbers) = dae_figure(plan, cfg, out)?;
     out.figure(&fig, stem)?;
@@ -346,7 +346,7 @@ pub fn dae_slope_plot(title: &str, run: &DaeRun) -> Plot {
 /// against it; the ODE runs' summaries.
 fn dae_numbers(
     plan: &DaePlan,
-    cfg: &Config,
+    cfg: &RodasConfig,
     runs: &OdeRuns,
     run: &DaeRun,
     (t_from, y_from): (f64, [f64; 4]),
@@ -362,7 +362,7 @@ fn dae_numbers(
     json!({
         "dae": {
             "inertia": p.inertia, "velocity": p.velocity, "t_end": plan.dae_t_end,
-            "rtol": cfg.rtol, "atol": cfg.atol,
+            "rtol": cfg.common.rtol, "atol": cfg.common.atol,
             "start_from_ode": {"mass": p.mass, "t": t_from, "state": y_from},
             "start": run.start, "folds": run.folds, "breakdown": run.breakdown,
             "accepted_steps": run.steps.len(), "last_steps": last_steps,

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use peel_lyapunov::{kaplan_yorke, spectrum, HistoryPoint, Settings, Spectrum};
 use peel_model::{Params, TapeModel};
-use peel_solver::Config;
+use peel_solver::RodasConfig;
 use serde_json::json;
 
 use crate::plot::PALETTE;
@@ -23,7 +23,7 @@ pub struct HistoryRun {
     pub params: Params,
     pub settings: Settings,
     /// The solver's settings, the tangent tolerance included.
-    pub cfg: Config,
+    pub cfg: RodasConfig,
     pub spectrum: Spectrum,
     pub wall_s: f64,
 }
@@ -32,7 +32,7 @@ pub struct HistoryRun {
 /// estimates every `settings.history_dt`.
 pub fn history_run(
     params: Params,
-    cfg: &Config,
+    cfg: &RodasConfig,
     perturb: f64,
     settings: Settings,
     out: &Output,
@@ -76,7 +76,7 @@ pub fn history_run(
 pub fn history_from_csv(
     path: &Path,
     params: Params,
-    cfg: &Config,
+    cfg: &RodasConfig,
     mut settings: Settings,
 ) -> Result<HistoryRun, FigureError> {
     let history = read_csv(path)?;
@@ -199,8 +199,8 @@ pub fn write_history(out: &Output, stem: &str, r: &HistoryRun) -> Result<(), Fig
         stem,
         &json!({
             "inertia": p.inertia, "mass": p.mass, "velocity": p.velocity,
-            "settings": r.settings, "rtol": r.cfg.rtol, "atol": r.cfg.atol,
-            "tangent_tol": r.cfg.tangent_rtol,
+            "settings": r.settings, "rtol": r.cfg.common.rtol, "atol": r.cfg.common.atol,
+            "tangent_tol": r.cfg.common.tangent_rtol,
             "exponents": r.spectrum.exponents, "stderr": r.spectrum.stderr,
             "t_measured": r.spectrum.t_measured, "stats": r.spectrum.stats, "wall_s": r.wall_s,
             "running_estimates": estimates_of(r),

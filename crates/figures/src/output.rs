@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use peel_model::Params;
-use peel_solver::Config;
+use peel_solver::RodasConfig;
 
 use crate::text::{point_label, LabelStyle};
 use crate::{ode_trajectory, Figure, FigureError, FigureFiles, Sampling, Trajectory};
@@ -62,7 +62,7 @@ impl<'a> Output<'a> {
     pub(crate) fn ode(
         &self,
         p: Params,
-        cfg: &Config,
+        cfg: &RodasConfig,
         perturb: f64,
         sampling: &Sampling,
     ) -> Result<Trajectory, FigureError> {

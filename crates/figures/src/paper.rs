@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use peel_lyapunov::{Settings, ZeroMode};
 use peel_model::Params;
-use peel_solver::Config;
+use peel_solver::RodasConfig;
 use serde_json::json;
 
 use crate::history_figure::history_plot_of;
@@ -61,7 +61,12 @@ impl PaperPlan {
 /// tolerances: Fig. 1(b), Fig. 2, Figs. 3(a)–(d) and 4 with the return maps of their runs,
 /// Fig. 3(e), and Fig. 5 from the sweep results in `sweep` (skipped, with a line, when it
 /// has no points). `short`: seconds-long runs, the same figures.
-pub fn paper(out: &Output, short: bool, sweep: &Path, cfg: &Config) -> Result<(), FigureError> {
+pub fn paper(
+    out: &Output,
+    short: bool,
+    sweep: &Path,
+    cfg: &RodasConfig,
+) -> Result<(), FigureError> {
     let plan = PaperPlan::new(short);
     let started = Instant::now();
     let mut index = Vec::new();
@@ -116,7 +121,7 @@ pub fn paper(out: &Output, short: bool, sweep: &Path, cfg: &Config) -> Result<()
     out.json(
         "figures",
         &json!({
-            "short": short, "rtol": cfg.rtol, "atol": cfg.atol,
+            "short": short, "rtol": cfg.common.rtol, "atol": cfg.common.atol,
             "figures": index, "wall_s": started.elapsed().as_secs_f64(),
         }),
     )
@@ -125,7 +130,7 @@ pub fn paper(out: &Output, short: bool, sweep: &Path, cfg: &Config) -> Result<()
 /// Figs. 3(a)–(d) and 4: `v`–`F` and `v(t)` at `I = 1e-2` for `m = 1e-4` and 0.1, at
 /// `V = 1` and 4; the return maps of the four runs (`sections`); their numbers
 /// (`fig3-fig4.json`).
-fn phase_figures(out: &Output, plan: &PaperPlan, cfg: &Config) -> Result<(), FigureError> {
+fn phase_figures(out: &Output, plan: &PaperPlan, cfg: &RodasConfig) -> Result<(), FigureError> {
     let mut phase_json = Vec::new();
     let mut sections = Vec::new();
     for (fig, velocity, (transient, t_end, windows)) in
@@ -204,7 +209,7 @@ fn phase_figure(
 }
 
 /// Fig. 3(e): the running largest exponent at `(1e-2, 0.1, 1)`, against the paper's 4.4 1/s.
-fn fig3e(out: &Output, plan: &PaperPlan, cfg: &Config) -> Result<(), FigureError> {
+fn fig3e(out: &Output, plan: &PaperPlan, cfg: &RodasConfig) -> Result<(), FigureError> {
     let (transient, t_measure, history_dt) = plan.fig3e;
     let hr = history_run(
         Params::new(1e-2, 0.1, 1.0)?,

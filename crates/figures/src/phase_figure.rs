@@ -2,7 +2,7 @@
 //! over it, `v(t)`, and the return map of the slips, one column per mass.
 
 use peel_model::Params;
-use peel_solver::Config;
+use peel_solver::RodasConfig;
 use serde_json::json;
 
 use crate::text::num;
@@ -23,7 +23,7 @@ pub fn write_phase(
     out: &Output,
     stem: &str,
     points: &[Params],
-    cfg: &Config,
+    cfg: &RodasConfig,
     perturb: f64,
     sampling: &Sampling,
 ) -> Result<(), FigureError> {

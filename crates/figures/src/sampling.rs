@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use peel_model::dae_study::{sample_run, Grid, SlipDetector};
 use peel_model::{Params, Problem, TapeModel};
-use peel_solver::{Config, Rodas, SolverError};
+use peel_solver::{Rodas, RodasConfig, SolverError};
 use serde::Serialize;
 
 use crate::{FigureError, Trajectory};
@@ -150,7 +150,7 @@ pub fn sample<P: Problem<4>>(
     problem: &P,
     stiffness: f64,
     velocity: f64,
-    cfg: &Config,
+    cfg: &RodasConfig,
     y0: [f64; 4],
     sampling: &Sampling,
     on_step: impl FnMut(&Rodas<'_, P, 4>),
@@ -202,7 +202,7 @@ pub fn sample<P: Problem<4>>(
 /// The ODE (4)–(6), (8) at `params` from [`TapeModel::perturbed_start`], sampled.
 pub fn ode_trajectory(
     params: Params,
-    cfg: &Config,
+    cfg: &RodasConfig,
     perturb: f64,
     sampling: &Sampling,
 ) -> Result<Trajectory, FigureError> {

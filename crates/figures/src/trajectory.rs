@@ -3,7 +3,7 @@
 //! goes into a figure's JSON file.
 
 use peel_model::Params;
-use peel_solver::{Config, Stats};
+use peel_solver::{RodasConfig, Stats};
 use serde::Serialize;
 use serde_json::json;
 
@@ -134,7 +134,7 @@ impl Trajectory {
         p: &Params,
         transient: f64,
         t_end: f64,
-        cfg: &Config,
+        cfg: &RodasConfig,
     ) -> serde_json::Value {
         let interval = self.slip_interval();
         // Over the last 100 slips (or half of them), periods up to 200 slips (the
@@ -145,7 +145,7 @@ impl Trajectory {
         json!({
             "inertia": p.inertia, "mass": p.mass, "velocity": p.velocity,
             "transient": transient, "t_end": t_end, "dt": self.dt,
-            "rtol": cfg.rtol, "atol": cfg.atol,
+            "rtol": cfg.common.rtol, "atol": cfg.common.atol,
             "samples": self.samples, "points_kept": self.len(),
             "v_range": [self.v_range.0, self.v_range.1], "force_range": [self.force_range.0, self.force_range.1],
             "slips": self.slips.len(),

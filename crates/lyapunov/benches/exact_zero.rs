@@ -16,7 +16,7 @@
 use cpu_time::ThreadTime;
 use peel_lyapunov::{Spectrum, Tracker, ZeroMode};
 use peel_model::{Params, TapeModel};
-use peel_solver::{Config, Rodas, StepOutcome};
+use peel_solver::{Rodas, RodasConfig, StepOutcome};
 
 #[derive(Clone, Copy)]
 struct Mode {
@@ -61,7 +61,7 @@ fn env_f64(name: &str, default: f64) -> f64 {
 }
 
 fn run(model: &TapeModel, y: [f64; 4], t: f64, mode: Mode) -> (f64, Spectrum) {
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(mode.rtol)
         .with_atol(mode.rtol * 1e-2)
         .with_tangent_growth_cap(mode.cap);
@@ -100,8 +100,13 @@ fn main() {
     ] {
         let model = TapeModel::new(Params::new(i, m, v).unwrap()).unwrap();
         let transient = if bench { transient } else { 1.0 };
-        let mut s =
-            Rodas::new(&model, Config::default(), 0.0, model.perturbed_start(0.01)).unwrap();
+        let mut s = Rodas::new(
+            &model,
+            RodasConfig::default(),
+            0.0,
+            model.perturbed_start(0.01),
+        )
+        .unwrap();
         let y = s.integrate_to(transient).unwrap();
         let mut cpu = vec![vec![]; MODES.len()];
         let mut last: Vec<Option<Spectrum>> = vec![None; MODES.len()];

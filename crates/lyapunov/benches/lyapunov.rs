@@ -6,7 +6,7 @@
 //! state-only transient and a tangent transient (neither timed), then the measured window with
 //! QR after every step (`Settings::default().tau = 0`) and the trace quadrature, timed.
 //! Rows: state only (no tangents), and `k` = 1..4 tangent columns with the tangent error
-//! control on (the default) and off (`Config::with_tangent_error_control(false)`). The table
+//! control on (the default) and off (`RodasConfig::with_tangent_error_control(false)`). The table
 //! gives steps, ns per step, the median on-CPU time of the thread (`CLOCK_THREAD_CPUTIME_ID`)
 //! and the median wall time over `R` runs (round robin; the machine is shared and
 //! oversubscribed, so wall time includes waiting for a core), the exponents, `⟨trace J⟩` and the Liouville mismatch (k = 4); for k = 3 also the
@@ -25,14 +25,14 @@
 use cpu_time::ThreadTime;
 use peel_lyapunov::{Settings, Spectrum, Tracker, ZeroMode};
 use peel_model::{Params, TapeModel};
-use peel_solver::{Config, Rodas, Stats, StepOutcome};
+use peel_solver::{Rodas, RodasConfig, Stats, StepOutcome};
 use std::hint::black_box;
 use std::time::Instant;
 
 const T_TRANSIENT: f64 = 20.0;
 
-fn config(tangent_control: bool) -> Config {
-    Config::default()
+fn config(tangent_control: bool) -> RodasConfig {
+    RodasConfig::default()
         .with_rtol(1e-8)
         .with_atol(1e-10)
         .with_tangent_error_control(tangent_control)

@@ -15,7 +15,7 @@
 
 use peel_lyapunov::{initial_tangents, qr::qr_in_place};
 use peel_model::{Params, TapeModel};
-use peel_solver::{Config, Problem, Rodas, StepOutcome};
+use peel_solver::{Problem, Rodas, RodasConfig, StepOutcome};
 
 const K: usize = 3;
 const TAU: f64 = 1e-3;
@@ -43,7 +43,7 @@ fn qr_full(cols: &mut [[f64; 4]]) -> [[f64; K]; K] {
     r
 }
 
-fn forward(model: &TapeModel, cfg: Config, y: [f64; 4], t_window: f64) -> Vec<Qr> {
+fn forward(model: &TapeModel, cfg: RodasConfig, y: [f64; 4], t_window: f64) -> Vec<Qr> {
     let mut s = Rodas::new(model, cfg, 0.0, y).expect("solver");
     s.set_tangents(&initial_tangents::<4>(K)).expect("tangents");
     s.set_stop_time(T_FORWARD + t_window + T_BACKWARD)
@@ -116,7 +116,9 @@ fn main() {
     let t_window = a.get(3).copied().unwrap_or(200.0);
     let rtol = a.get(4).copied().unwrap_or(1e-8);
     let model = TapeModel::new(Params::new(a[0], a[1], a[2]).expect("parameters")).expect("model");
-    let cfg = Config::default().with_rtol(rtol).with_atol(rtol * 1e-2);
+    let cfg = RodasConfig::default()
+        .with_rtol(rtol)
+        .with_atol(rtol * 1e-2);
     let mut s = Rodas::new(&model, cfg.clone(), 0.0, model.perturbed_start(0.01)).expect("solver");
     let y = s.integrate_to(100.0).expect("transient");
     let qrs = forward(&model, cfg, y, t_window);

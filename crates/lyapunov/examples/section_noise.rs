@@ -15,7 +15,7 @@
 
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector, StepView};
-use peel_solver::{Bdf, Config, Problem, Rodas, StepOutcome};
+use peel_solver::{Bdf, Problem, Rodas, RodasConfig, StepOutcome};
 
 /// Section points located on the dense output and on the Hermite interpolant.
 struct Points {
@@ -178,7 +178,7 @@ fn main() {
     let rtol = num(4, 1e-8);
     let t_end = num(5, 400.0);
     let which = a.get(6).map_or("both", String::as_str);
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(rtol)
         .with_atol(rtol * 1e-2)
         .with_max_steps(u64::MAX);
@@ -193,9 +193,9 @@ fn main() {
         report("rodas4, Hermite     ", &pts.hermite, p);
     }
     if which != "rodas" {
-        let mut b = Bdf::new(&model, cfg, 0.0, y0).expect("NDF");
+        let mut b = Bdf::ndf(&model, cfg.common, 0.0, y0).expect("NDF");
         b.set_stop_time(t_end).expect("stop time");
-        let pts = collect(&model, b, |s| s.advance().expect("step"), v, t_end);
+        let pts = collect(&model, b, |s| s.step().expect("step"), v, t_end);
         growth("ndf", pts.growth);
         report("ndf, dense output   ", &pts.dense, p);
         report("ndf, Hermite        ", &pts.hermite, p);

@@ -22,7 +22,7 @@
 use crate::monodromy::{monodromy, Monodromy};
 use crate::LyapunovError;
 use peel_solver::events::Direction;
-use peel_solver::{Config, JacobianDerivative, Stats};
+use peel_solver::{JacobianDerivative, RodasConfig, Stats};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -92,7 +92,7 @@ impl Floquet {
 #[allow(clippy::too_many_arguments)]
 pub fn floquet<P: JacobianDerivative<N>, G: Fn(&[f64; N]) -> f64 + Copy, const N: usize>(
     problem: &P,
-    cfg: &Config,
+    cfg: &RodasConfig,
     t0: f64,
     y0: [f64; N],
     g: G,
@@ -101,7 +101,7 @@ pub fn floquet<P: JacobianDerivative<N>, G: Fn(&[f64; N]) -> f64 + Copy, const N
     t_max: f64,
 ) -> Result<Floquet, LyapunovError> {
     let mono = monodromy(problem, cfg, t0, y0, g, direction, crossings, t_max)?;
-    analyse(&mono, cfg.tangent_rtol)
+    analyse(&mono, cfg.common.tangent_rtol)
 }
 
 fn norm<const N: usize>(x: &[f64; N]) -> f64 {

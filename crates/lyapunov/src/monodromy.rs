@@ -3,7 +3,9 @@
 
 use crate::{trace, LyapunovError};
 use peel_solver::events::{Crossing, Direction, EventDetector};
-use peel_solver::{Config, JacobianDerivative, Problem, Rodas, SolverError, Stats, StepOutcome};
+use peel_solver::{
+    JacobianDerivative, Problem, Rodas, RodasConfig, SolverError, Stats, StepOutcome,
+};
 
 /// One period's monodromy and its context.
 #[derive(Debug, Clone)]
@@ -53,7 +55,7 @@ pub(crate) fn monodromy<
     const N: usize,
 >(
     problem: &P,
-    cfg: &Config,
+    cfg: &RodasConfig,
     t0: f64,
     y0: [f64; N],
     g: G,

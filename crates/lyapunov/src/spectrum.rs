@@ -2,10 +2,10 @@
 //! [`Settings`]; the result is a [`Spectrum`].
 
 use crate::{LyapunovError, Spectrum, Tracker, ZeroMode};
+pub use peel_solver::Integrator;
 use peel_solver::{
-    Bdf, Config, JacobianDerivative, Rodas, SolverError, Stats, StepOutcome, TangentFlow,
+    JacobianDerivative, RodasConfig, SolverError, Stats, StepOutcome, TangentFlow, Task,
 };
-use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Settings of a spectrum run.
@@ -37,24 +37,6 @@ pub struct Settings {
     /// Which integrator carries the state and the columns.
     #[serde(default, skip_serializing_if = "Integrator::is_default")]
     pub integrator: Integrator,
-}
-
-/// The integrator of a spectrum run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum Integrator {
-    /// [`peel_solver::Rodas`] with the configuration's method.
-    #[default]
-    Rosenbrock,
-    /// [`peel_solver::Bdf`], the variable-order NDF (the flow column of the exact zero is
-    /// put in with its history).
-    Ndf,
-}
-
-impl Integrator {
-    pub fn is_default(&self) -> bool {
-        *self == Integrator::default()
-    }
 }
 
 impl Default for Settings {
@@ -138,28 +120,37 @@ pub struct Progress<'a> {
 /// A whole spectrum run from `(t0, y0)`: transient, tangent transient, measurement.
 pub fn spectrum<P: JacobianDerivative<N>, const N: usize>(
     problem: &P,
-    cfg: &Config,
+    cfg: &RodasConfig,
     t0: f64,
     y0: [f64; N],
     settings: &Settings,
     observer: Option<&mut dyn FnMut(Progress<'_>)>,
 ) -> Result<Spectrum, LyapunovError> {
     settings.validate(N)?;
-    match settings.integrator {
-        Integrator::Rosenbrock => run(
-            |t, y| Rodas::new(problem, cfg.clone(), t, y),
-            t0,
-            y0,
-            settings,
-            observer,
-        ),
-        Integrator::Ndf => run(
-            |t, y| Bdf::new(problem, cfg.clone(), t, y),
-            t0,
-            y0,
-            settings,
-            observer,
-        ),
+    let run = Run {
+        t0,
+        y0,
+        settings,
+        observer,
+    };
+    settings.integrator.configure(cfg).run(problem, run)
+}
+
+/// [`spectrum`] past its checks, for whichever integrator the settings chose.
+struct Run<'s, 'o, const N: usize> {
+    t0: f64,
+    y0: [f64; N],
+    settings: &'s Settings,
+    observer: Option<&'o mut dyn FnMut(Progress<'_>)>,
+}
+
+impl<const N: usize> Task<N> for Run<'_, '_, N> {
+    type Output = Result<Spectrum, LyapunovError>;
+    fn run<S: TangentFlow<N>>(
+        self,
+        make: impl Fn(f64, [f64; N]) -> Result<S, SolverError>,
+    ) -> Self::Output {
+        run(make, self.t0, self.y0, self.settings, self.observer)
     }
 }
 
@@ -175,7 +166,7 @@ fn run<S: TangentFlow<N>, const N: usize>(
     let mut transient_stats = Stats::default();
     if settings.transient > 0.0 {
         solver.set_stop_time(t0 + settings.transient)?;
-        while solver.advance()? == StepOutcome::Stepped {}
+        while solver.step()? == StepOutcome::Stepped {}
         transient_stats = *solver.stats();
         // A fresh solver for the tangent phase, so its counters tell the tangent run's cost.
         solver = make(solver.t(), *solver.y())?;

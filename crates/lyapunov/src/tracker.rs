@@ -201,7 +201,7 @@ impl<S: TangentFlow<N>, const N: usize> Tracker<S, N> {
 
     /// One solver step, the trace quadrature on it, and a QR when due.
     pub fn step(&mut self) -> Result<StepOutcome, LyapunovError> {
-        let out = self.solver.advance()?;
+        let out = self.solver.step()?;
         if self.measuring {
             self.trace_running += crate::trace::over_last_step(&self.solver)?;
         }

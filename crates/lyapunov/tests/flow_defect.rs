@@ -9,7 +9,7 @@
 use peel_lyapunov::{spectrum, FlowDefect, Settings};
 use peel_model::{Params, TapeModel};
 use peel_solver::problems::{Lorenz, VanDerPolMu};
-use peel_solver::{Config, JacobianDerivative};
+use peel_solver::{JacobianDerivative, RodasConfig};
 
 fn defect_at<P: JacobianDerivative<N>, const N: usize>(
     p: &P,
@@ -18,7 +18,7 @@ fn defect_at<P: JacobianDerivative<N>, const N: usize>(
     t_measure: f64,
     tol: f64,
 ) -> FlowDefect {
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(tol)
         .with_atol(tol * 1e-2)
         .with_tangent_tol(tol, tol);

@@ -8,7 +8,7 @@ use peel_lyapunov::zero_one::zero_one_test;
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector};
 use peel_solver::problems::Lorenz;
-use peel_solver::{Config, Problem, Rodas, StepOutcome};
+use peel_solver::{Problem, Rodas, RodasConfig, StepOutcome};
 
 /// Section values `value(y)` at upward crossings of `g(y) = 0` over `[t0, t1]`, and `signal(y)`
 /// sampled every `dt` into a Welch spectrum with segments of `seg` samples.
@@ -21,7 +21,7 @@ fn observe<P: Problem<N>, const N: usize>(
     signal: impl Fn(&[f64; N]) -> f64,
     (dt, seg): (f64, usize),
 ) -> (Vec<f64>, Welch) {
-    let cfg = Config::default();
+    let cfg = RodasConfig::default();
     let mut s = Rodas::new(p, cfg, 0.0, y0).unwrap();
     s.integrate_to(t0).unwrap();
     s.set_stop_time(t1).unwrap();

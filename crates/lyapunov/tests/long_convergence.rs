@@ -11,7 +11,7 @@
 use peel_lyapunov::{spectrum, Settings, Spectrum};
 use peel_model::{Params, TapeModel};
 use peel_solver::problems::Lorenz;
-use peel_solver::Config;
+use peel_solver::RodasConfig;
 
 const Z: f64 = 4.0;
 
@@ -58,7 +58,7 @@ fn assert_converged_to(sp: &Spectrum, j: usize, reference: f64, half_digit: f64,
 fn lorenz_spectrum_over_100000_s_matches_sprott() {
     let p = Lorenz::CLASSICAL;
     let s = settings(3, 50.0, 100_000.0);
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(1e-9)
         .with_atol(1e-12)
         .with_tangent_tol(1e-8, 1e-8);
@@ -87,6 +87,6 @@ fn tape_leading_exponent_over_10000_s_matches_the_paper() {
         x
     };
     let s = settings(1, 100.0, 10_000.0);
-    let sp = spectrum(&m, &Config::default(), 0.0, y0, &s, None).unwrap();
+    let sp = spectrum(&m, &RodasConfig::default(), 0.0, y0, &s, None).unwrap();
     assert_converged_to(&sp, 0, 4.4, 0.05, 0.025);
 }

@@ -7,7 +7,7 @@
 use peel_lyapunov::{spectrum, Integrator, Settings, ZeroMode};
 use peel_model::{Params, TapeModel};
 use peel_solver::problems::Lorenz;
-use peel_solver::Config;
+use peel_solver::RodasConfig;
 
 fn ndf(s: Settings) -> Settings {
     Settings {
@@ -24,7 +24,7 @@ fn ndf(s: Settings) -> Settings {
 #[test]
 fn ndf_lorenz_spectrum_and_liouville() {
     let p = Lorenz::CLASSICAL;
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(1e-9)
         .with_atol(1e-12)
         .with_tangent_tol(1e-8, 1e-8);
@@ -73,7 +73,7 @@ fn ndf_tape_chaotic_point_leading_exponent_is_the_papers() {
         t_measure: 1000.0,
         ..Settings::default()
     });
-    let cfg = Config::default().with_rtol(1e-8).with_atol(1e-10);
+    let cfg = RodasConfig::default().with_rtol(1e-8).with_atol(1e-10);
     let sp = spectrum(&m, &cfg, 0.0, y0, &s, None).unwrap();
     println!(
         "NDF tape λ1 = {} ± {}, {:?}",
@@ -95,7 +95,7 @@ fn ndf_tape_chaotic_point_leading_exponent_is_the_papers() {
 #[test]
 fn ndf_lorenz_exact_zero() {
     let p = Lorenz::CLASSICAL;
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(1e-9)
         .with_atol(1e-12)
         .with_tangent_tol(1e-8, 1e-8);

@@ -6,7 +6,7 @@
 use peel_lyapunov::{spectrum, LyapunovError, Settings, Spectrum, ZeroMode};
 use peel_model::{Params, TapeModel};
 use peel_solver::problems::Lorenz;
-use peel_solver::{Config, Problem, Rodas};
+use peel_solver::{Problem, Rodas, RodasConfig};
 
 fn tape(i: f64, m: f64, v: f64) -> (TapeModel, [f64; 4]) {
     let model = TapeModel::new(Params::new(i, m, v).unwrap()).unwrap();
@@ -19,7 +19,7 @@ fn tape(i: f64, m: f64, v: f64) -> (TapeModel, [f64; 4]) {
 /// the rest of its span (where the spectrum run carries tangents).
 fn state_steps<P: Problem<N>, const N: usize>(
     p: &P,
-    cfg: &Config,
+    cfg: &RodasConfig,
     y0: [f64; N],
     s: &Settings,
 ) -> (u64, u64) {
@@ -50,7 +50,7 @@ fn show(what: &str, sp: &Spectrum) {
 #[test]
 fn lorenz_third_exponent_from_the_trace() {
     let p = Lorenz::CLASSICAL;
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(1e-9)
         .with_atol(1e-12)
         .with_tangent_tol(1e-8, 1e-8);
@@ -91,7 +91,7 @@ fn lorenz_third_exponent_from_the_trace() {
 #[test]
 fn tape_chaotic_point_last_exponent_matches_the_full_run() {
     let (m, y0) = tape(1e-2, 0.1, 1.0);
-    let cfg = Config::default();
+    let cfg = RodasConfig::default();
     let full = Settings {
         k: 4,
         transient: 50.0,
@@ -138,7 +138,7 @@ fn tape_chaotic_point_last_exponent_matches_the_full_run() {
 #[test]
 fn tape_stiff_point_full_spectrum_at_the_cost_of_three_columns() {
     let (m, y0) = tape(1e-3, 1e-4, 1.0);
-    let cfg = Config::default();
+    let cfg = RodasConfig::default();
     let s = Settings {
         k: 4,
         transient: 20.0,
@@ -179,7 +179,7 @@ fn last_from_trace_needs_the_whole_spectrum() {
         t_measure: 1.0,
         ..Settings::default()
     };
-    match spectrum(&p, &Config::default(), 0.0, p.initial(), &s, None) {
+    match spectrum(&p, &RodasConfig::default(), 0.0, p.initial(), &s, None) {
         Err(LyapunovError::InvalidSettings { field, .. }) => assert_eq!(field, "last_from_trace"),
         other => panic!("{other:?}"),
     }

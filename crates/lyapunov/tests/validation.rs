@@ -7,10 +7,10 @@ use peel_lyapunov::{floquet, spectrum, Settings, ZeroMode};
 use peel_model::{Params, TapeModel};
 use peel_solver::events::Direction;
 use peel_solver::problems::{FastUnstable, LinearStiff, Lorenz, Rossler, VanDerPolMu};
-use peel_solver::{Config, Rodas};
+use peel_solver::{Rodas, RodasConfig};
 
-fn tight() -> Config {
-    Config::default()
+fn tight() -> RodasConfig {
+    RodasConfig::default()
         .with_rtol(1e-9)
         .with_atol(1e-12)
         .with_tangent_tol(1e-8, 1e-8)
@@ -236,7 +236,7 @@ fn van_der_pol_cycle_exact_zero_and_floquet_agree() {
 #[test]
 fn tape_tangents_match_finite_differences_of_the_flow() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(1e-11)
         .with_atol(1e-13)
         .with_tangent_tol(1e-10, 1e-10);
@@ -294,7 +294,7 @@ fn tape_chaotic_point_leading_exponent_is_the_papers() {
         t_measure: 1000.0,
         ..Settings::default()
     };
-    let cfg = Config::default().with_rtol(1e-8).with_atol(1e-10);
+    let cfg = RodasConfig::default().with_rtol(1e-8).with_atol(1e-10);
     let sp = spectrum(&m, &cfg, 0.0, y0, &s, None).unwrap();
     eprintln!("λ1 = {} ± {}", sp.exponents[0], sp.stderr[0]);
     assert!(
@@ -322,7 +322,7 @@ fn tape_chaotic_point_full_spectrum_invariants() {
         zero: ZeroMode::Measured,
         ..Settings::default()
     };
-    let sp = spectrum(&m, &Config::default(), 0.0, y0, &s, None).unwrap();
+    let sp = spectrum(&m, &RodasConfig::default(), 0.0, y0, &s, None).unwrap();
     eprintln!(
         "{:?} ± {:?}, mismatch {:?}",
         sp.exponents, sp.stderr, sp.liouville_mismatch
@@ -348,7 +348,7 @@ fn tape_periodic_point_qr_and_floquet_agree() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 4.0).unwrap()).unwrap();
     let mut y0 = m.fixed_point();
     y0[3] *= 1.01;
-    let cfg = Config::default().with_tangent_tol(1e-8, 1e-8);
+    let cfg = RodasConfig::default().with_tangent_tol(1e-8, 1e-8);
     let mut r = Rodas::new(&m, cfg.clone(), 0.0, y0).unwrap();
     let y = r.integrate_to(200.0).unwrap();
     // The flow-direction exponent converges like log(max|f|/min|f|)/T on a cycle: 400 s
@@ -412,11 +412,11 @@ fn fast_unstable_direction_needs_the_growth_cap_or_tangent_control() {
         n_blocks: 4,
         ..Settings::default()
     };
-    let run = |cfg: Config| spectrum(&p, &cfg, 0.0, FastUnstable::Y0, &s, None).unwrap();
-    let uncontrolled = Config::default().with_tangent_error_control(false);
+    let run = |cfg: RodasConfig| spectrum(&p, &cfg, 0.0, FastUnstable::Y0, &s, None).unwrap();
+    let uncontrolled = RodasConfig::default().with_tangent_error_control(false);
     let capped = run(uncontrolled.clone().with_tangent_growth_cap(Some(0.5)));
     let uncapped = run(uncontrolled.with_tangent_growth_cap(None));
-    let controlled = run(Config::default().with_tangent_growth_cap(None));
+    let controlled = run(RodasConfig::default().with_tangent_growth_cap(None));
     for (name, sp) in [("capped", &capped), ("controlled", &controlled)] {
         for j in 0..3 {
             assert!(

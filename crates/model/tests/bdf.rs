@@ -7,17 +7,17 @@
 //! at the same rtol (asserted: fewer than a fifth).
 
 use peel_model::{Params, TapeModel};
-use peel_solver::{Bdf, Config, Rodas, StepOutcome};
+use peel_solver::{Bdf, Rodas, RodasConfig, StepOutcome};
 
 fn check(i: f64, m: f64, v: f64, span: f64) {
     let model = TapeModel::new(Params::new(i, m, v).unwrap()).unwrap();
     let y0 = model.perturbed_start(0.01);
     let t0 = 5.0;
-    let start = Rodas::new(&model, Config::default(), 0.0, y0)
+    let start = Rodas::new(&model, RodasConfig::default(), 0.0, y0)
         .unwrap()
         .integrate_to(t0)
         .unwrap();
-    let tight = Config::default().with_rtol(1e-12).with_atol(1e-14);
+    let tight = RodasConfig::default().with_rtol(1e-12).with_atol(1e-14);
     let mut r = Rodas::new(&model, tight, t0, start).unwrap();
     r.set_stop_time(t0 + span).unwrap();
     let mut scale = [0.0f64; 4];
@@ -27,8 +27,8 @@ fn check(i: f64, m: f64, v: f64, span: f64) {
         }
     }
     let reference = *r.y();
-    let cfg = Config::default().with_rtol(1e-10).with_atol(1e-12);
-    let mut b = Bdf::new(&model, cfg.clone(), t0, start).unwrap();
+    let cfg = RodasConfig::default().with_rtol(1e-10).with_atol(1e-12);
+    let mut b = Bdf::ndf(&model, cfg.common.clone(), t0, start).unwrap();
     let y = b.integrate_to(t0 + span).unwrap();
     let err = (0..4)
         .map(|k| (y[k] - reference[k]).abs() / scale[k])

@@ -1,8 +1,8 @@
 //! The tape model through the integrator.
 
 use peel_model::{Params, TapeModel};
-use peel_solver::Config;
 use peel_solver::Rodas;
+use peel_solver::RodasConfig;
 
 /// The integration is converged at the paper's periodic point: at (I, m, V) = (1e-2, 0.1, 4),
 /// 2 s from the fixed point with v raised by 1%, rtol 1e-8 and rtol 1e-11 agree to 1e-6
@@ -15,7 +15,9 @@ fn two_tolerances_agree_at_the_periodic_point() {
     let run = |rtol: f64| {
         let mut s = Rodas::new(
             &m,
-            Config::default().with_rtol(rtol).with_atol(rtol * 1e-2),
+            RodasConfig::default()
+                .with_rtol(rtol)
+                .with_atol(rtol * 1e-2),
             0.0,
             y0,
         )
@@ -45,7 +47,7 @@ fn start_outside_the_domain_is_an_error() {
     let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
     let mut y0 = m.fixed_point();
     y0[3] = -0.1;
-    let e = Rodas::new(&m, Config::default(), 0.0, y0).unwrap_err();
+    let e = Rodas::new(&m, RodasConfig::default(), 0.0, y0).unwrap_err();
     assert!(
         matches!(e, peel_solver::SolverError::OutOfDomain { .. }),
         "{e}"

@@ -177,7 +177,7 @@ impl<G: Fn(&[f64; N]) -> f64, const N: usize> EventDetector<G, N> {
 mod tests {
     use super::*;
     use crate::problems::DampedRotation;
-    use crate::{Config, StepOutcome};
+    use crate::{RodasConfig, StepOutcome};
 
     /// On y' = A y with a closed-form solution, every rising zero of y1 is found and located
     /// to within 1e-9 (measured 5e-11 at rtol = 1e-10, the dense output's own error): compare
@@ -186,7 +186,7 @@ mod tests {
     fn crossings_match_the_exact_solution() {
         let rot = DampedRotation::default();
         let p = rot.problem();
-        let cfg = Config::default().with_rtol(1e-10).with_atol(1e-12);
+        let cfg = RodasConfig::default().with_rtol(1e-10).with_atol(1e-12);
         let mut s = Rodas::new(&p, cfg, 0.0, rot.initial()).unwrap();
         s.set_stop_time(8.0).unwrap();
         let mut ev = EventDetector::new(|y: &[f64; 2]| y[0], Direction::Rising);
@@ -231,7 +231,7 @@ mod tests {
     fn crossings_on_the_bdf_interpolant() {
         let rot = DampedRotation::default();
         let p = rot.problem();
-        let cfg = Config::default().with_rtol(1e-10).with_atol(1e-12);
+        let cfg = RodasConfig::default().with_rtol(1e-10).with_atol(1e-12);
         let mut r = Rodas::new(&p, cfg.clone(), 0.0, rot.initial()).unwrap();
         r.set_stop_time(8.0).unwrap();
         let mut ev = EventDetector::new(|y: &[f64; 2]| y[0], Direction::Rising);
@@ -240,12 +240,12 @@ mod tests {
         while r.step().unwrap() == StepOutcome::Stepped {
             want.extend(ev.check(&r).map(|c| c.t));
         }
-        let mut b = Bdf::new(&p, cfg, 0.0, rot.initial()).unwrap();
+        let mut b = Bdf::ndf(&p, cfg.common, 0.0, rot.initial()).unwrap();
         let mut ev = EventDetector::new(|y: &[f64; 2]| y[0], Direction::Rising);
         ev.prime(&b);
         let mut found = vec![];
         while b.t() < 8.0 {
-            b.step(8.0).unwrap();
+            b.step_until(8.0).unwrap();
             found.extend(ev.check(&b).map(|c| c.t));
         }
         assert!(want.len() >= 2);

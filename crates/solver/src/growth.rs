@@ -1,5 +1,5 @@
 //! The largest real part of a small matrix's eigenvalues, for the tangent step-size cap
-//! ([`crate::Config::tangent_growth_cap`]).
+//! ([`crate::RodasConfig::tangent_growth_cap`]).
 //!
 //! Two answers, a cheap bound and the value:
 //! - [`growth_bound`]: Gershgorin's discs of the *balanced* matrix `D⁻¹ A D` (`D` diagonal,

@@ -19,7 +19,7 @@ pub struct Stats {
     pub n_lu: u64,
     /// Triangular solves with one right-hand side.
     pub n_solve: u64,
-    /// Steps shortened by the tangent growth cap ([`crate::Config::tangent_growth_cap`]).
+    /// Steps shortened by the tangent growth cap ([`crate::RodasConfig::tangent_growth_cap`]).
     #[serde(default)]
     pub n_growth_capped: u64,
 }

@@ -9,21 +9,15 @@
 //! [`TangentFlow::negate_tangent`]), and the flow direction put into column 0 with its own
 //! history ([`TangentFlow::set_flow_column`]: `f(y(t))` solves the variational equation).
 
-use crate::events::StepView;
-use crate::{Bdf, JacobianDerivative, Problem, Rodas, SolverError, Stats, StepOutcome};
+use crate::{Bdf, JacobianDerivative, Problem, Rodas, SolverError, Stepper};
 
 /// A QR kernel: factor the columns in place into `Q` (the columns on return) and `|R_jj|`.
 pub type QrKernel<const N: usize> = fn(&mut [[f64; N]], &mut [f64]);
 
-/// An integrator of the state and `k` tangent columns (module docs).
-pub trait TangentFlow<const N: usize>: StepView<N> {
-    type Problem: Problem<N>;
-    fn problem(&self) -> &Self::Problem;
+/// A [`Stepper`] of the state and `k` tangent columns (module docs).
+pub trait TangentFlow<const N: usize>: Stepper<N> {
     /// Attach the columns at the current state.
     fn set_tangents(&mut self, cols: &[[f64; N]]) -> Result<(), SolverError>;
-    fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SolverError>;
-    /// One accepted step, not past the stop time.
-    fn advance(&mut self) -> Result<StepOutcome, SolverError>;
     /// `f(y)` at the current state.
     fn flow(&self) -> Result<[f64; N], SolverError>;
     fn tangents(&self) -> &[[f64; N]];
@@ -35,22 +29,11 @@ pub trait TangentFlow<const N: usize>: StepView<N> {
     /// Replace the columns by `Q` of their QR factorisation `Y = Q R` (by `qr`), with
     /// `r[j] = |R_jj|`.
     fn reorthonormalize(&mut self, qr: QrKernel<N>, r: &mut [f64]);
-    fn stats(&self) -> &Stats;
 }
 
 impl<P: JacobianDerivative<N>, const N: usize> TangentFlow<N> for Rodas<'_, P, N> {
-    type Problem = P;
-    fn problem(&self) -> &P {
-        Rodas::problem(self)
-    }
     fn set_tangents(&mut self, cols: &[[f64; N]]) -> Result<(), SolverError> {
         Rodas::set_tangents(self, cols)
-    }
-    fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SolverError> {
-        Rodas::set_stop_time(self, t_stop)
-    }
-    fn advance(&mut self) -> Result<StepOutcome, SolverError> {
-        Rodas::step(self)
     }
     fn flow(&self) -> Result<[f64; N], SolverError> {
         Ok(*Rodas::dy(self))
@@ -71,24 +54,11 @@ impl<P: JacobianDerivative<N>, const N: usize> TangentFlow<N> for Rodas<'_, P, N
     fn reorthonormalize(&mut self, qr: QrKernel<N>, r: &mut [f64]) {
         qr(Rodas::tangents_mut(self), r)
     }
-    fn stats(&self) -> &Stats {
-        Rodas::stats(self)
-    }
 }
 
 impl<P: Problem<N>, const N: usize> TangentFlow<N> for Bdf<'_, P, N> {
-    type Problem = P;
-    fn problem(&self) -> &P {
-        Bdf::problem(self)
-    }
     fn set_tangents(&mut self, cols: &[[f64; N]]) -> Result<(), SolverError> {
         Bdf::set_tangents(self, cols)
-    }
-    fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SolverError> {
-        Bdf::set_stop_time(self, t_stop)
-    }
-    fn advance(&mut self) -> Result<StepOutcome, SolverError> {
-        Bdf::advance(self)
     }
     /// With tangents, `f` as the formula implies it at the current step (the derivative of
     /// the discrete trajectory, the value whose history [`TangentFlow::set_flow_column`]
@@ -125,9 +95,6 @@ impl<P: Problem<N>, const N: usize> TangentFlow<N> for Bdf<'_, P, N> {
         qr(&mut cols[..k], r);
         let t = inverse_of_qt_y(&cols[..k], &old[..k]);
         Bdf::transform_tangents(self, &t, Some(&cols[..k]));
-    }
-    fn stats(&self) -> &Stats {
-        Bdf::stats(self)
     }
 }
 

@@ -10,7 +10,7 @@
 
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Bdf, Config, Method, Problem, Rodas, StepOutcome, TangentFlow};
+use peel_solver::{Bdf, Method, Problem, Rodas, RodasConfig, StepOutcome, TangentFlow};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 use std::alloc::System;
 use std::hint::black_box;
@@ -32,8 +32,8 @@ fn start(model: &TapeModel) -> [f64; 4] {
     y
 }
 
-fn config(method: Method) -> Config {
-    Config::default()
+fn config(method: Method) -> RodasConfig {
+    RodasConfig::default()
         .with_method(method)
         .with_rtol(1e-8)
         .with_atol(1e-10)
@@ -75,12 +75,12 @@ fn steps_do_not_allocate() {
 fn bdf_steps_do_not_allocate() {
     for (i, m, v) in [(1e-2, 0.1, 1.0), (1e-3, 1e-4, 1.0)] {
         let p = model(i, m, v);
-        let mut s = Bdf::new(&p, config(Method::Rodas4), 0.0, start(&p)).unwrap();
+        let mut s = Bdf::ndf(&p, config(Method::Rodas4).common, 0.0, start(&p)).unwrap();
         s.integrate_to(1.0).unwrap();
         let before = s.stats().n_accepted;
         let region = Region::new(GLOBAL);
         for _ in 0..STEPS {
-            s.step(1e9).unwrap();
+            s.step_until(1e9).unwrap();
         }
         let change = region.change();
         assert_eq!(s.stats().n_accepted - before, u64::from(STEPS));
@@ -125,7 +125,7 @@ fn gram_schmidt(cols: &mut [[f64; 4]], r: &mut [f64]) {
 /// Lyapunov run does with `tau = 0`.
 fn bdf_tangent_steps_do_not_allocate(p: &TapeModel, (i, m, v): (f64, f64, f64)) {
     for k in [1usize, 4] {
-        let mut s = Bdf::new(p, config(Method::Rodas4), 0.0, start(p)).unwrap();
+        let mut s = Bdf::ndf(p, config(Method::Rodas4).common, 0.0, start(p)).unwrap();
         s.integrate_to(1.0).unwrap();
         let mut cols = [[0.0; 4]; 4];
         for (c, col) in cols.iter_mut().enumerate() {
@@ -138,7 +138,7 @@ fn bdf_tangent_steps_do_not_allocate(p: &TapeModel, (i, m, v): (f64, f64, f64)) 
         let mut r = [0.0; 4];
         let region = Region::new(GLOBAL);
         for _ in 0..STEPS {
-            assert_eq!(s.advance().unwrap(), StepOutcome::Stepped);
+            assert_eq!(s.step().unwrap(), StepOutcome::Stepped);
             TangentFlow::reorthonormalize(&mut s, gram_schmidt, &mut r[..k]);
             black_box(&r);
         }

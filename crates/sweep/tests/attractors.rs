@@ -9,7 +9,7 @@
 //! default `attractor_rel` and `attractor_z`.
 
 use peel_solver::problems::Bautin;
-use peel_solver::{Config, Rodas};
+use peel_solver::{Rodas, RodasConfig};
 use peel_sweep::classify::{Fingerprint, Survey};
 use peel_sweep::continuation::{legs, walk, Leg};
 use peel_sweep::ClassifierSettings;
@@ -22,7 +22,7 @@ const OMEGA: f64 = 2.0;
 /// after 150 s), away from beside the unstable cycle at μ = −0.16 (rate 2 s− g′(s−) = 0.24
 /// 1/s from 0.03 off it: over in about 40 s).
 fn settle(p: &Bautin, y0: [f64; 2]) -> (Fingerprint, [f64; 2]) {
-    let cfg = Config::default().with_rtol(1e-9).with_atol(1e-12);
+    let cfg = RodasConfig::default().with_rtol(1e-9).with_atol(1e-12);
     let mut s = Rodas::new(p, cfg, 0.0, y0).unwrap();
     s.integrate_to(150.0).unwrap();
     let mut windows = vec![];

@@ -1,7 +1,7 @@
 //! The singular model integrated up to its breakdown at a fold of `f`, and the ODE started
 //! where the DAE starts, compared with it.
 
-use peel_solver::{Config, Rodas, SolverError, StepOutcome};
+use peel_solver::{Rodas, RodasConfig, SolverError, StepOutcome};
 use serde::Serialize;
 
 use super::{folds, sample_all, Fold, Grid, Samples};
@@ -12,7 +12,7 @@ use crate::{Params, StudyError, TapeDae, TapeModel};
 /// closest to the singular model's constraint manifold. Returns `(t, state)`.
 pub fn ode_state_at_min_v(
     params: Params,
-    cfg: &Config,
+    cfg: &RodasConfig,
     perturb: f64,
     t0: f64,
     t1: f64,
@@ -139,7 +139,7 @@ pub struct DaeRun {
 /// the step size collapsing while `∂f/∂v → 0`.
 pub fn dae_run(
     params: Params,
-    cfg: &Config,
+    cfg: &RodasConfig,
     start: [f64; 4],
     grid: Grid,
 ) -> Result<DaeRun, StudyError> {
@@ -225,7 +225,7 @@ pub struct DaeComparison {
 /// DAE sample by sample.
 pub fn ode_from_dae_start(
     params: Params,
-    cfg: &Config,
+    cfg: &RodasConfig,
     run: &DaeRun,
 ) -> Result<(Samples, DaeComparison), StudyError> {
     let model = TapeModel::new(params)?;

@@ -1,7 +1,7 @@
 //! Runs sampled on a uniform time grid from the dense output, and the slips found in the
 //! samples.
 
-use peel_solver::{Config, Problem, Rodas, SolverError, Stats, StepOutcome};
+use peel_solver::{Problem, Rodas, RodasConfig, SolverError, Stats, StepOutcome};
 use serde::Serialize;
 
 use crate::StudyError;
@@ -75,7 +75,7 @@ impl RunEnd {
 /// the solver after every accepted step, before the samples it covers.
 pub fn sample_run<P: Problem<4>>(
     problem: &P,
-    cfg: &Config,
+    cfg: &RodasConfig,
     y0: [f64; 4],
     grid: &Grid,
     mut on_step: impl FnMut(&Rodas<'_, P, 4>),
@@ -197,7 +197,7 @@ pub fn sample_all<P: Problem<4>>(
     problem: &P,
     stiffness: f64,
     velocity: f64,
-    cfg: &Config,
+    cfg: &RodasConfig,
     y0: [f64; 4],
     grid: &Grid,
     on_step: impl FnMut(&Rodas<'_, P, 4>),

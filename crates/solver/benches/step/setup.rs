@@ -2,7 +2,7 @@
 //! sizes and matrices sampled along the measured interval.
 
 use peel_model::{Params, TapeModel};
-use peel_solver::{Config, Method, Problem, Rodas, Stats, StepOutcome};
+use peel_solver::{Method, Problem, Rodas, RodasConfig, Stats, StepOutcome};
 use std::hint::black_box;
 
 /// `(label, I, m, V, measured interval T)`.
@@ -16,8 +16,8 @@ const GAMMA: f64 = 0.25;
 /// States kept from the trajectory (a power of two, for cheap cycling).
 pub const POOL: usize = 1024;
 
-fn config() -> Config {
-    Config::default().with_rtol(1e-8).with_atol(1e-10)
+fn config() -> RodasConfig {
+    RodasConfig::default().with_rtol(1e-8).with_atol(1e-10)
 }
 
 /// The model, the state after the transient, and states sampled along the next `t_int`

@@ -23,7 +23,7 @@
 //!
 //! Tangent columns `Y' = J Y` can ride along (`tangents.rs`): the same formula, solved
 //! exactly after the state's corrector with the Jacobian at the new state, in the error test
-//! when [`Config::tangent_error_control`] is on, and re-orthonormalised through
+//! when [`Common::tangent_error_control`] is on, and re-orthonormalised through
 //! [`Bdf::transform_tangents`], which carries the columns' history with them.
 
 mod differences;
@@ -31,7 +31,7 @@ mod step;
 mod tangents;
 
 use crate::linalg::Lu;
-use crate::{Config, OutOfDomain, Problem, SolverError, Stats};
+use crate::{BdfConfig, Common, Formula, OutOfDomain, Problem, SolverError, Stats, StepOutcome};
 use differences::Coeffs;
 use tangents::Tangents;
 
@@ -40,11 +40,10 @@ pub(crate) const MAX_ORDER: usize = 5;
 /// Rows of the difference array: `∇⁰ … ∇^{MAX_ORDER+2}`.
 pub(crate) const ROWS: usize = MAX_ORDER + 3;
 
-/// The NDF/BDF integrator over a [`Problem`] (module docs). Tolerances, `h0`, `h_max`,
-/// `h_min_rel` and `max_steps` come from [`Config`]; the Rosenbrock-only settings are ignored.
+/// The NDF/BDF integrator over a [`Problem`] (module docs), set by a [`BdfConfig`].
 pub struct Bdf<'a, P: Problem<N>, const N: usize> {
     problem: &'a P,
-    cfg: Config,
+    cfg: BdfConfig,
     rtol: [f64; N],
     atol: [f64; N],
     coeffs: Coeffs,
@@ -83,29 +82,10 @@ impl<P: Problem<N>, const N: usize> std::fmt::Debug for Bdf<'_, P, N> {
 }
 
 impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
-    /// An NDF integrator from `y0` at `t0` (the BDFs with [`Bdf::new_bdf`]).
-    pub fn new(problem: &'a P, cfg: Config, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
-        Self::with_formulas(problem, cfg, t0, y0, true)
-    }
-
-    /// The same with the plain BDFs (`κ = 0`).
-    pub fn new_bdf(
-        problem: &'a P,
-        cfg: Config,
-        t0: f64,
-        y0: [f64; N],
-    ) -> Result<Self, SolverError> {
-        Self::with_formulas(problem, cfg, t0, y0, false)
-    }
-
-    fn with_formulas(
-        problem: &'a P,
-        cfg: Config,
-        t0: f64,
-        y0: [f64; N],
-        ndf: bool,
-    ) -> Result<Self, SolverError> {
-        let (rtol, atol) = cfg.checked_start(t0, &y0)?;
+    /// The integrator `cfg` asks for (its formulas, its highest order) from `y0` at `t0`.
+    pub fn new(problem: &'a P, cfg: BdfConfig, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
+        cfg.validate()?;
+        let (rtol, atol) = cfg.common.checked_start(t0, &y0)?;
         if problem.mass_matrix().is_some() {
             return Err(SolverError::InvalidConfig {
                 field: "mass_matrix",
@@ -132,7 +112,7 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
             problem,
             rtol,
             atol,
-            coeffs: Coeffs::new(ndf),
+            coeffs: Coeffs::new(cfg.formula == Formula::Ndf),
             newton_tol,
             t: t0,
             t_prev: t0,
@@ -153,16 +133,26 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
             stop: f64::INFINITY,
             tan: None,
         };
-        s.h = match s.cfg.h0 {
+        s.h = match s.cfg.common.h0 {
             Some(h) => h,
             None => s.starting_step(&y0, &f0),
         }
-        .min(s.cfg.h_max);
+        .min(s.cfg.common.h_max);
         s.d[0] = y0;
         for i in 0..N {
             s.d[1][i] = s.h * f0[i];
         }
         Ok(s)
+    }
+
+    /// The NDFs (orders 1–5) with the settings `common`.
+    pub fn ndf(problem: &'a P, common: Common, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
+        Self::new(problem, BdfConfig::ndf(common), t0, y0)
+    }
+
+    /// The plain BDFs (`κ = 0`, orders 1–5) with the settings `common`.
+    pub fn bdf(problem: &'a P, common: Common, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
+        Self::new(problem, BdfConfig::bdf(common), t0, y0)
     }
 
     /// Hairer, Nørsett & Wanner I, Sect. II.4 (the starting step of order 1).
@@ -244,18 +234,18 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
 
     /// One accepted step towards the stop time ([`Bdf::set_stop_time`]), as
     /// [`crate::Rodas::step`] does.
-    pub fn advance(&mut self) -> Result<crate::StepOutcome, SolverError> {
+    pub fn step(&mut self) -> Result<StepOutcome, SolverError> {
         if self.t < self.stop {
-            self.step(self.stop)?;
+            self.step_until(self.stop)?;
         }
         Ok(if self.t >= self.stop {
-            crate::StepOutcome::ReachedStop
+            StepOutcome::ReachedStop
         } else {
-            crate::StepOutcome::Stepped
+            StepOutcome::Stepped
         })
     }
 
-    pub fn config(&self) -> &Config {
+    pub fn config(&self) -> &BdfConfig {
         &self.cfg
     }
     pub fn problem(&self) -> &'a P {
@@ -270,7 +260,7 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
             });
         }
         while self.t < t_end {
-            self.step(t_end)?;
+            self.step_until(t_end)?;
         }
         Ok(self.d[0])
     }

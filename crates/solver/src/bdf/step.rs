@@ -3,7 +3,7 @@
 //! are scipy's BDF's, the Newton tolerance is set in `mod.rs`).
 
 use super::differences::{change_step, push_correction};
-use super::{Bdf, MAX_ORDER};
+use super::Bdf;
 use crate::{Problem, SolverError};
 
 const NEWTON_MAXITER: usize = 4;
@@ -23,19 +23,19 @@ enum Newton<const N: usize> {
 
 impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
     /// Take one accepted step, not past `t_stop`.
-    pub fn step(&mut self, t_stop: f64) -> Result<(), SolverError> {
+    pub fn step_until(&mut self, t_stop: f64) -> Result<(), SolverError> {
         let mut jac_fresh = false;
         loop {
-            if self.stats.n_steps >= self.cfg.max_steps {
+            if self.stats.n_steps >= self.cfg.common.max_steps {
                 return Err(SolverError::TooManySteps {
                     t: self.t,
-                    max_steps: self.cfg.max_steps,
+                    max_steps: self.cfg.common.max_steps,
                 });
             }
-            if self.h > self.cfg.h_max {
-                self.rescale(self.cfg.h_max / self.h);
+            if self.h > self.cfg.common.h_max {
+                self.rescale(self.cfg.common.h_max / self.h);
             }
-            let h_min = self.cfg.h_min_rel * self.t.abs().max(1.0);
+            let h_min = self.cfg.common.h_min_rel * self.t.abs().max(1.0);
             if self.h < h_min {
                 return Err(SolverError::StepSizeTooSmall {
                     t: self.t,
@@ -56,7 +56,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
                 Newton::Converged { iters, y, d } => {
                     let mut err = self.error_norm(self.order, &d, &y);
                     match self.tangent_corrector(&y) {
-                        Ok(e) if self.cfg.tangent_error_control => err = err.max(e),
+                        Ok(e) if self.cfg.common.tangent_error_control => err = err.max(e),
                         Ok(_) => {}
                         Err(SolverError::OutOfDomain { .. }) => {
                             self.stats.n_domain_rejections += 1;
@@ -234,7 +234,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         } else {
             f64::INFINITY
         };
-        let err_p = if k < MAX_ORDER {
+        let err_p = if k < self.cfg.max_order {
             self.error_norm(k + 1, &self.d[k + 2], &y)
                 .max(self.tangent_order_error(k + 1, k + 2))
         } else {

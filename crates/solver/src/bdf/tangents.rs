@@ -178,7 +178,7 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         let order = self.order;
         let (gamma, alpha) = (self.coeffs.gamma, self.coeffs.alpha);
         let e = self.coeffs.error_const[order];
-        let (atol, rtol) = (self.cfg.tangent_atol, self.cfg.tangent_rtol);
+        let (atol, rtol) = (self.cfg.common.tangent_atol, self.cfg.common.tangent_rtol);
         let tan = self.tan.as_deref_mut().expect("checked above");
         let mut s = 0.0;
         for col in 0..tan.k {
@@ -217,11 +217,11 @@ impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
         let Some(tan) = self.tan.as_deref() else {
             return 0.0;
         };
-        if !self.cfg.tangent_error_control {
+        if !self.cfg.common.tangent_error_control {
             return 0.0;
         }
         let e = self.coeffs.error_const[order];
-        let (atol, rtol) = (self.cfg.tangent_atol, self.cfg.tangent_rtol);
+        let (atol, rtol) = (self.cfg.common.tangent_atol, self.cfg.common.tangent_rtol);
         let mut s = 0.0;
         for c in 0..tan.k {
             for i in 0..N {

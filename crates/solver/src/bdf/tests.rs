@@ -4,8 +4,8 @@ use crate::problems::DampedRotation;
 fn run(rtol: f64, t_end: f64) -> ([f64; 2], [f64; 2], Stats) {
     let case = DampedRotation::default();
     let p = case.problem();
-    let cfg = Config::default().with_rtol(rtol).with_atol(rtol);
-    let mut s = Bdf::new(&p, cfg, 0.0, case.initial()).unwrap();
+    let cfg = Common::default().with_rtol(rtol).with_atol(rtol);
+    let mut s = Bdf::ndf(&p, cfg, 0.0, case.initial()).unwrap();
     let y = s.integrate_to(t_end).unwrap();
     (y, case.exact(t_end), *s.stats())
 }
@@ -34,11 +34,11 @@ fn error_follows_the_tolerance_on_the_rotation() {
 fn order_rises_and_the_jacobian_is_reused() {
     let case = DampedRotation::default();
     let p = case.problem();
-    let cfg = Config::default().with_rtol(1e-10).with_atol(1e-10);
-    let mut s = Bdf::new(&p, cfg, 0.0, case.initial()).unwrap();
+    let cfg = Common::default().with_rtol(1e-10).with_atol(1e-10);
+    let mut s = Bdf::ndf(&p, cfg, 0.0, case.initial()).unwrap();
     let mut max_order = 0;
     while s.t() < 2.0 {
-        s.step(2.0).unwrap();
+        s.step_until(2.0).unwrap();
         max_order = max_order.max(s.order());
     }
     let st = *s.stats();
@@ -52,12 +52,12 @@ fn order_rises_and_the_jacobian_is_reused() {
 fn dense_output_inside_the_last_step() {
     let case = DampedRotation::default();
     let p = case.problem();
-    let cfg = Config::default().with_rtol(1e-9).with_atol(1e-9);
-    let mut s = Bdf::new(&p, cfg, 0.0, case.initial()).unwrap();
+    let cfg = Common::default().with_rtol(1e-9).with_atol(1e-9);
+    let mut s = Bdf::ndf(&p, cfg, 0.0, case.initial()).unwrap();
     let mut worst: f64 = 0.0;
     while s.t() < 1.5 {
         let t0 = s.t();
-        s.step(1.5).unwrap();
+        s.step_until(1.5).unwrap();
         let tm = 0.5 * (t0 + s.t());
         let (y, ex) = (s.dense_output(tm), case.exact(tm));
         worst = worst.max((y[0] - ex[0]).abs().max((y[1] - ex[1]).abs()));
@@ -70,7 +70,7 @@ fn dense_output_inside_the_last_step() {
 fn a_mass_matrix_is_refused() {
     use crate::problems::LinearDae;
     let p = LinearDae.problem();
-    let r = Bdf::new(&p, Config::default(), 0.0, LinearDae::Y0);
+    let r = Bdf::ndf(&p, Common::default(), 0.0, LinearDae::Y0);
     assert!(matches!(
         r,
         Err(SolverError::InvalidConfig {

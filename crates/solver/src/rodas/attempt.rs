@@ -56,7 +56,7 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
             return Attempt::Domain;
         }
         let mut err = self.state_error(&y1, M::TAB.stages);
-        if self.cfg.tangent_error_control {
+        if self.cfg.common.tangent_error_control {
             if let Some(tan) = self.tan.as_deref() {
                 err = err.max(tan.error::<M>(&self.cfg));
             }

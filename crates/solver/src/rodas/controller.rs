@@ -19,7 +19,7 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         if self.mass.is_some() {
             // With a (possibly singular) mass matrix f is not y': start small, the
             // controller grows it.
-            return Ok(1e-6_f64.min(self.cfg.h_max));
+            return Ok(1e-6_f64.min(self.cfg.common.h_max));
         }
         let d0 = norm(&self.y, &self.y, self);
         let d1 = norm(&self.fy, &self.y, self);
@@ -45,14 +45,14 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
                 }
                 norm(&diff, &self.y, self) / h0
             }
-            Err(OutOfDomain) => return Ok((h0 * 0.01).min(self.cfg.h_max)),
+            Err(OutOfDomain) => return Ok((h0 * 0.01).min(self.cfg.common.h_max)),
         };
         let h1 = if d1.max(d2) <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
             (0.01 / d1.max(d2)).powf(1.0 / (self.cfg.method.order() as f64 + 1.0))
         };
-        Ok((100.0 * h0).min(h1).min(self.cfg.h_max))
+        Ok((100.0 * h0).min(h1).min(self.cfg.common.h_max))
     }
 
     /// Set the next step size after an accepted step of size `h` with error `err`. After

@@ -15,8 +15,7 @@ mod tests;
 
 use crate::linalg::Lu;
 use crate::tableau::SMAX;
-use crate::{Config, OutOfDomain, Problem, SolverError, Stats};
-pub use step::StepOutcome;
+use crate::{OutOfDomain, Problem, RodasConfig, SolverError, Stats, StepOutcome};
 use tangents::Tangents;
 
 /// A Rodas method ([`crate::Method`], Rodas4 by default) applied to `M y' = f(y)`, optionally
@@ -25,7 +24,7 @@ use tangents::Tangents;
 /// Everything lives in fixed-size arrays inside the struct: a step allocates nothing.
 pub struct Rodas<'a, P: Problem<N>, const N: usize> {
     problem: &'a P,
-    cfg: Config,
+    cfg: RodasConfig,
     rtol: [f64; N],
     atol: [f64; N],
     mass: Option<[[f64; N]; N]>,
@@ -57,8 +56,14 @@ pub struct Rodas<'a, P: Problem<N>, const N: usize> {
 
 impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
     /// Set up the integration of `problem` from `(t0, y0)`.
-    pub fn new(problem: &'a P, cfg: Config, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
-        let (rtol, atol) = cfg.checked_start(t0, &y0)?;
+    pub fn new(
+        problem: &'a P,
+        cfg: RodasConfig,
+        t0: f64,
+        y0: [f64; N],
+    ) -> Result<Self, SolverError> {
+        cfg.validate()?;
+        let (rtol, atol) = cfg.common.checked_start(t0, &y0)?;
         let mut fy = [0.0; N];
         problem
             .rhs_inplace(&y0, &mut fy)
@@ -93,7 +98,7 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
             tan: None,
             cfg,
         };
-        s.h = match (s.cfg.fixed_step, s.cfg.h0) {
+        s.h = match (s.cfg.fixed_step, s.cfg.common.h0) {
             (Some(h), _) | (None, Some(h)) => h,
             (None, None) => s.starting_step()?,
         };
@@ -135,7 +140,7 @@ impl<'a, P: Problem<N>, const N: usize> Rodas<'a, P, N> {
     pub fn stats(&self) -> &Stats {
         &self.stats
     }
-    pub fn config(&self) -> &Config {
+    pub fn config(&self) -> &RodasConfig {
         &self.cfg
     }
     pub fn problem(&self) -> &'a P {

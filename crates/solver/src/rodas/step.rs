@@ -4,16 +4,7 @@ use super::attempt::Attempt;
 use super::Rodas;
 use crate::growth::{growth_bound, max_real_part};
 use crate::tableau::{Method, Rodas4, Rodas5p};
-use crate::{Problem, SolverError};
-
-/// What a call to [`Rodas::step`] did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StepOutcome {
-    /// One step was accepted; the stop time is still ahead.
-    Stepped,
-    /// The accepted step ended exactly on the stop time.
-    ReachedStop,
-}
+use crate::{Problem, SolverError, StepOutcome};
 
 impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
     /// Take one accepted step (retrying rejected attempts with smaller steps).
@@ -28,14 +19,14 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         }
         let mut reject_streak = 0u32;
         loop {
-            if self.stats.n_steps >= self.cfg.max_steps {
+            if self.stats.n_steps >= self.cfg.common.max_steps {
                 return Err(SolverError::TooManySteps {
                     t: self.t,
-                    max_steps: self.cfg.max_steps,
+                    max_steps: self.cfg.common.max_steps,
                 });
             }
             let (h, last) = self.next_step_size();
-            let h_min = self.cfg.h_min_rel * self.t.abs().max(1.0);
+            let h_min = self.cfg.common.h_min_rel * self.t.abs().max(1.0);
             if h < h_min && !last {
                 return Err(SolverError::StepSizeTooSmall {
                     t: self.t,
@@ -110,7 +101,7 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
         ) else {
             return f64::INFINITY;
         };
-        let h = self.h.min(self.cfg.h_max);
+        let h = self.h.min(self.cfg.common.h_max);
         if growth_bound(&self.jac) * h <= c {
             return f64::INFINITY;
         }
@@ -124,7 +115,7 @@ impl<P: Problem<N>, const N: usize> Rodas<'_, P, N> {
 
     /// The size of the next attempt, and whether it lands on the stop time.
     fn next_step_size(&self) -> (f64, bool) {
-        let h = self.h.min(self.cfg.h_max).min(self.h_cap);
+        let h = self.h.min(self.cfg.common.h_max).min(self.h_cap);
         if let Some(ts) = self.stop {
             // Land on the stop time; stretch a little rather than leave a sliver.
             if self.t + 1.01 * h >= ts {

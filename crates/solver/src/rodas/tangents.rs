@@ -5,7 +5,7 @@
 use super::Rodas;
 use crate::linalg::{add_mass_times, mat_vec, Lu};
 use crate::tableau::{Scheme, SMAX};
-use crate::{Config, JacobianDerivative, OutOfDomain, Problem, SolverError, Stats};
+use crate::{JacobianDerivative, OutOfDomain, Problem, RodasConfig, SolverError, Stats};
 
 /// `<P as JacobianDerivative<N>>::jacobian_derivative_inplace`, kept by [`Rodas::set_tangents`]
 /// so that the step loop needs only `P: Problem<N>`.
@@ -33,7 +33,7 @@ impl<P: JacobianDerivative<N>, const N: usize> Rodas<'_, P, N> {
     /// compile:
     ///
     /// ```compile_fail
-    /// use peel_solver::{Config, OutOfDomain, Problem, Rodas};
+    /// use peel_solver::{RodasConfig, OutOfDomain, Problem, Rodas};
     /// struct Decay;
     /// impl Problem<1> for Decay {
     ///     fn rhs_inplace(&self, y: &[f64; 1], dy: &mut [f64; 1]) -> Result<(), OutOfDomain> {
@@ -45,7 +45,7 @@ impl<P: JacobianDerivative<N>, const N: usize> Rodas<'_, P, N> {
     ///         Ok(())
     ///     }
     /// }
-    /// let mut s = Rodas::new(&Decay, Config::default(), 0.0, [1.0]).unwrap();
+    /// let mut s = Rodas::new(&Decay, RodasConfig::default(), 0.0, [1.0]).unwrap();
     /// s.set_tangents(&[[1.0]]).unwrap(); // Decay: JacobianDerivative<1> is not satisfied
     /// ```
     pub fn set_tangents(&mut self, cols: &[[f64; N]]) -> Result<(), SolverError> {
@@ -192,13 +192,13 @@ impl<P, const N: usize> Tangents<P, N> {
     }
 
     /// The scaled RMS norm of the tangents' error estimate `kY_s`, with the tangent tolerances.
-    pub(super) fn error<M: Scheme>(&self, cfg: &Config) -> f64 {
+    pub(super) fn error<M: Scheme>(&self, cfg: &RodasConfig) -> f64 {
         let mut s = 0.0;
         for c in 0..self.k {
             for n in 0..N {
                 let y0 = self.y[c][n];
                 let y1 = self.solution::<M>(c, n);
-                let sc = cfg.tangent_atol + cfg.tangent_rtol * y0.abs().max(y1.abs());
+                let sc = cfg.common.tangent_atol + cfg.common.tangent_rtol * y0.abs().max(y1.abs());
                 s += (self.stages[M::TAB.stages - 1][c][n] / sc).powi(2);
             }
         }

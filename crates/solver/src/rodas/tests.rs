@@ -19,7 +19,8 @@ fn fixed_step_error_falls_at_order_four() {
     let y0 = [1.0, 0.5];
     let exact = spiral_exact(2.0, y0);
     let err = |h: f64| {
-        let mut s = Rodas::new(&spiral, Config::default().with_fixed_step(h), 0.0, y0).unwrap();
+        let mut s =
+            Rodas::new(&spiral, RodasConfig::default().with_fixed_step(h), 0.0, y0).unwrap();
         let y = s.integrate_to(2.0).unwrap();
         ((y[0] - exact[0]).powi(2) + (y[1] - exact[1]).powi(2)).sqrt()
     };
@@ -37,7 +38,7 @@ fn tangents_of_a_linear_problem_are_the_flow_matrix() {
     let spiral = SPIRAL.problem();
     // For y' = A y, Y(t) = exp(A t) exactly; each tangent column must equal the state
     // solution started from the unit vector, to the tolerance.
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(1e-10)
         .with_atol(1e-12)
         .with_tangent_tol(1e-10, 1e-12);
@@ -62,7 +63,7 @@ fn dense_output_matches_step_ends_and_interior() {
     let y0 = [1.0, 0.5];
     let mut s = Rodas::new(
         &spiral,
-        Config::default().with_rtol(1e-9).with_atol(1e-12),
+        RodasConfig::default().with_rtol(1e-9).with_atol(1e-12),
         0.0,
         y0,
     )
@@ -85,7 +86,7 @@ fn dense_output_matches_step_ends_and_interior() {
 #[test]
 fn stops_exactly_and_counts_work() {
     let spiral = SPIRAL.problem();
-    let mut s = Rodas::new(&spiral, Config::default(), 0.0, [1.0, 0.0]).unwrap();
+    let mut s = Rodas::new(&spiral, RodasConfig::default(), 0.0, [1.0, 0.0]).unwrap();
     s.integrate_to(1.0).unwrap();
     assert_eq!(s.t(), 1.0);
     let st = s.stats();
@@ -97,14 +98,20 @@ fn stops_exactly_and_counts_work() {
 #[test]
 fn rejects_bad_configuration() {
     let spiral = SPIRAL.problem();
-    let e = Rodas::new(&spiral, Config::default().with_rtol(-1.0), 0.0, [1.0, 0.0]).unwrap_err();
+    let e = Rodas::new(
+        &spiral,
+        RodasConfig::default().with_rtol(-1.0),
+        0.0,
+        [1.0, 0.0],
+    )
+    .unwrap_err();
     assert!(
         matches!(e, SolverError::InvalidConfig { field: "rtol", .. }),
         "{e}"
     );
     let e = Rodas::new(
         &spiral,
-        Config::default().with_atol_vec(vec![1.0]),
+        RodasConfig::default().with_atol_vec(vec![1.0]),
         0.0,
         [1.0, 0.0],
     )
@@ -113,7 +120,7 @@ fn rejects_bad_configuration() {
         matches!(e, SolverError::InvalidConfig { field: "atol", .. }),
         "{e}"
     );
-    let e = Rodas::new(&spiral, Config::default(), 0.0, [f64::NAN, 0.0]).unwrap_err();
+    let e = Rodas::new(&spiral, RodasConfig::default(), 0.0, [f64::NAN, 0.0]).unwrap_err();
     assert!(
         matches!(e, SolverError::InvalidInitialState { index: 0, .. }),
         "{e}"

@@ -5,15 +5,15 @@
 
 use super::common::{max_of, rel_err, scd, sci, solve};
 use peel_solver::problems::{Hires, Robertson, VanDerPol};
-use peel_solver::{Bdf, Config, Problem, Stats};
+use peel_solver::{Bdf, Problem, RodasConfig, Stats};
 
 fn bdf<P: Problem<N>, const N: usize>(
     p: &P,
-    cfg: Config,
+    cfg: RodasConfig,
     y0: [f64; N],
     t_end: f64,
 ) -> ([f64; N], Stats) {
-    let mut s = Bdf::new(p, cfg, 0.0, y0).expect("setup");
+    let mut s = Bdf::ndf(p, cfg.common, 0.0, y0).expect("setup");
     let y = s.integrate_to(t_end).expect("integration");
     assert_eq!(s.t(), t_end, "integrate_to must stop exactly on t_end");
     (y, *s.stats())
@@ -26,7 +26,7 @@ fn bdf<P: Problem<N>, const N: usize>(
 #[test]
 fn robertson_matches_references() {
     let p = Robertson::default();
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(1e-8)
         .with_atol_vec(vec![1e-12, 1e-14, 1e-12]);
     let (y, st) = bdf(&p, cfg.clone(), p.initial(), Robertson::T_40);
@@ -40,7 +40,7 @@ fn robertson_matches_references() {
     assert!(max_of(&e) <= 1e-6, "{e:?}");
     assert!((y.iter().sum::<f64>() - 1.0).abs() < 1e-13);
 
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(1e-10)
         .with_atol_vec(vec![1e-18, 1e-24, 1e-12]);
     let (y, st) = bdf(&p, cfg, p.initial(), Robertson::T_END);
@@ -58,7 +58,7 @@ fn robertson_matches_references() {
 fn van_der_pol_matches_test_set_reference() {
     let p = VanDerPol::default();
     for (tol, bound) in [(1e-8, 1e-6), (1e-11, 5e-9)] {
-        let cfg = Config::default().with_rtol(tol).with_atol(tol);
+        let cfg = RodasConfig::default().with_rtol(tol).with_atol(tol);
         let (y, st) = bdf(&p, cfg.clone(), VanDerPol::Y0_TEST_SET, VanDerPol::T_END);
         let (_, st4) = solve(&p, cfg, VanDerPol::Y0_TEST_SET, VanDerPol::T_END);
         let e = rel_err(&y, &VanDerPol::Y_REF_T2);
@@ -82,7 +82,9 @@ fn van_der_pol_matches_test_set_reference() {
 fn hires_matches_test_set_reference() {
     let p = Hires;
     for (rtol, min_scd) in [(1e-8, 6.5), (1e-11, 9.0)] {
-        let cfg = Config::default().with_rtol(rtol).with_atol(1e-4 * rtol);
+        let cfg = RodasConfig::default()
+            .with_rtol(rtol)
+            .with_atol(1e-4 * rtol);
         let (y, st) = bdf(&p, cfg.clone(), p.initial(), Hires::T_END);
         let (_, st4) = solve(&p, cfg, p.initial(), Hires::T_END);
         let digits = scd(&y, &Hires::Y_REF);

@@ -4,7 +4,7 @@
 
 use super::common::against_flow_derivative;
 use peel_solver::problems::{Lorenz, VanDerPolMu};
-use peel_solver::{Bdf, Config, Problem};
+use peel_solver::{Bdf, Common, Problem, RodasConfig};
 
 fn identity<const N: usize>() -> [[f64; N]; N] {
     let mut eye = [[0.0; N]; N];
@@ -22,14 +22,14 @@ fn identity<const N: usize>() -> [[f64; N]; N] {
 #[test]
 fn ndf_tangents_equal_the_flow_derivative() {
     fn check<P: Problem<N>, const N: usize>(name: &str, p: &P, y0: [f64; N], t_end: f64) {
-        let cfg = Config::default()
+        let cfg = Common::default()
             .with_rtol(1e-10)
             .with_atol(1e-12)
             .with_tangent_tol(1e-10, 1e-10);
-        let mut s = Bdf::new(p, cfg, 0.0, y0).unwrap();
+        let mut s = Bdf::ndf(p, cfg, 0.0, y0).unwrap();
         s.set_tangents(&identity::<N>()).unwrap();
         s.integrate_to(t_end).unwrap();
-        let tight = || Config::default().with_rtol(1e-12).with_atol(1e-12);
+        let tight = || RodasConfig::default().with_rtol(1e-12).with_atol(1e-12);
         let (worst, scale) = against_flow_derivative(p, tight, y0, t_end, 1e-5, s.tangents());
         println!(
             "NDF {name}: max |Y - dφ/dy0| / max |dφ/dy0| = {:.2e} ({:?})",
@@ -55,7 +55,7 @@ fn ndf_tangents_equal_the_flow_derivative() {
 #[test]
 fn ndf_transform_carries_the_tangent_history() {
     let p = Lorenz::CLASSICAL;
-    let cfg = Config::default()
+    let cfg = Common::default()
         .with_rtol(1e-8)
         .with_atol(1e-10)
         .with_tangent_error_control(false);
@@ -66,7 +66,7 @@ fn ndf_transform_carries_the_tangent_history() {
     t[0] = [0.7, -1.3, 0.0];
     t[1] = [0.0, 2.1, 0.0];
     let run = |transform: bool| {
-        let mut s = Bdf::new(&p, cfg.clone(), 0.0, y0).unwrap();
+        let mut s = Bdf::ndf(&p, cfg.clone(), 0.0, y0).unwrap();
         s.set_tangents(&cols).unwrap();
         s.integrate_to(0.5).unwrap();
         assert!(

@@ -1,6 +1,6 @@
 //! What the validation tests share: error measures and a plain integration.
 
-use peel_solver::{Config, Problem, Rodas, Stats};
+use peel_solver::{Problem, Rodas, RodasConfig, Stats};
 
 /// Relative error `|a - b| / |b|`, per component.
 pub fn rel_err<const N: usize>(y: &[f64; N], reference: &[f64; N]) -> [f64; N] {
@@ -29,7 +29,7 @@ pub fn scd<const N: usize>(y: &[f64; N], reference: &[f64; N]) -> f64 {
 /// Integrate `p` from `(0, y0)` to `t_end` with `cfg`; the end state and the work counters.
 pub fn solve<P: Problem<N>, const N: usize>(
     p: &P,
-    cfg: Config,
+    cfg: RodasConfig,
     y0: [f64; N],
     t_end: f64,
 ) -> ([f64; N], Stats) {
@@ -55,7 +55,7 @@ pub fn log_log_slope(a: &[f64], b: &[f64]) -> f64 {
 /// with the largest entry: `(max |Y − dφ/dy0|, max |dφ/dy0|)`.
 pub fn against_flow_derivative<P: Problem<N>, const N: usize>(
     p: &P,
-    cfg: impl Fn() -> Config,
+    cfg: impl Fn() -> RodasConfig,
     y0: [f64; N],
     t_end: f64,
     delta: f64,

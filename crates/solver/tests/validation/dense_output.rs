@@ -2,7 +2,7 @@
 //! matrix.
 
 use peel_solver::problems::{DampedRotation, LinearDae, LinearStiff};
-use peel_solver::{Config, Method, Problem, Rodas, StepOutcome};
+use peel_solver::{Method, Problem, Rodas, RodasConfig, StepOutcome};
 
 /// Checks the dense output of every step of an integration of `p` from `y0` to `t_end`, given
 /// the exact flow `flow(dt, y)` (the exact solution after time `dt` from `y`; the problems are
@@ -29,7 +29,7 @@ fn check_dense_output<P: Problem<N>, const N: usize>(
     flow: impl Fn(f64, &[f64; N]) -> [f64; N],
 ) {
     let name = format!("{name} ({})", method.name());
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_method(method)
         .with_rtol(rtol)
         .with_atol(atol);
@@ -150,7 +150,7 @@ fn linear_dae_with(method: Method) {
     for tol in [1e-6, 1e-8, 1e-10] {
         let mut s = Rodas::new(
             &p,
-            Config::default()
+            RodasConfig::default()
                 .with_method(method)
                 .with_rtol(tol)
                 .with_atol(tol),

@@ -3,7 +3,7 @@
 
 use super::common::{log_log_slope, max_of, rel_err, solve};
 use peel_solver::problems::{DampedRotation, LinearStiff};
-use peel_solver::{Config, Problem};
+use peel_solver::{Problem, RodasConfig};
 
 /// Integrates `p` from `y0` over `[0, t_end]` at `rtol = atol ∈ {1e-4, …, 1e-10}` and checks the
 /// global error at `t_end` (max over components of `|y - exact| / |exact|`): each within
@@ -20,7 +20,7 @@ fn check_error_proportional_to_tolerance<P: Problem<N>, const N: usize>(
     let tols = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10];
     let mut errs = Vec::new();
     for &tol in &tols {
-        let cfg = Config::default().with_rtol(tol).with_atol(tol);
+        let cfg = RodasConfig::default().with_rtol(tol).with_atol(tol);
         let (y, st) = solve(p, cfg, y0, t_end);
         let e = max_of(&rel_err(&y, exact));
         println!(
@@ -85,7 +85,7 @@ fn fixed_step_order_is_four() {
         let h = t_end / n as f64;
         let (y, st) = solve(
             &p,
-            Config::default().with_fixed_step(h),
+            RodasConfig::default().with_fixed_step(h),
             case.initial(),
             t_end,
         );
@@ -126,7 +126,7 @@ fn fixed_step_is_stable_on_the_stiff_linear_problem() {
     let exact = case.exact(LinearStiff::T_END);
     let (y, _) = solve(
         &p,
-        Config::default().with_fixed_step(0.02),
+        RodasConfig::default().with_fixed_step(0.02),
         case.initial(),
         LinearStiff::T_END,
     );

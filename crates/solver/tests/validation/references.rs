@@ -3,7 +3,7 @@
 
 use super::common::{max_of, rel_err, scd, sci, solve};
 use peel_solver::problems::{Hires, Robertson, VanDerPol, VanDerPolMu};
-use peel_solver::{Config, Controller};
+use peel_solver::{Controller, RodasConfig};
 
 // ---------------------------------------------------------------------------------------------
 // Robertson (HW II Sect. IV.1 / IV.10; Test Set ROBER)
@@ -13,7 +13,7 @@ use peel_solver::{Config, Controller};
 /// `Robertson::Y_REF_T40`, printed.
 fn robertson_t40(rtol: f64, atol: [f64; 3]) -> ([f64; 3], [f64; 3]) {
     let p = Robertson::default();
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(rtol)
         .with_atol_vec(atol.to_vec());
     let (y, st) = solve(&p, cfg, p.initial(), Robertson::T_40);
@@ -53,7 +53,7 @@ fn robertson_t40_tight_run_confirms_reference() {
 #[test]
 fn robertson_to_1e11_matches_test_set() {
     let p = Robertson::default();
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(1e-10)
         .with_atol_vec(vec![1e-18, 1e-24, 1e-12]);
     let (y, st) = solve(&p, cfg, p.initial(), Robertson::T_END);
@@ -81,13 +81,13 @@ fn van_der_pol_matches_test_set_reference() {
     let y0 = VanDerPol::Y0_TEST_SET;
     let (y8, st8) = solve(
         &p,
-        Config::default().with_rtol(1e-8).with_atol(1e-8),
+        RodasConfig::default().with_rtol(1e-8).with_atol(1e-8),
         y0,
         VanDerPol::T_END,
     );
     let (y12, st12) = solve(
         &p,
-        Config::default().with_rtol(1e-12).with_atol(1e-12),
+        RodasConfig::default().with_rtol(1e-12).with_atol(1e-12),
         y0,
         VanDerPol::T_END,
     );
@@ -125,7 +125,7 @@ fn van_der_pol_hairer_initial_value_and_step_counts() {
     for rtol in [1e-6, 1e-8] {
         let (y, st) = solve(
             &p,
-            Config::default().with_rtol(rtol).with_atol(rtol),
+            RodasConfig::default().with_rtol(rtol).with_atol(rtol),
             y0,
             VanDerPol::T_END,
         );
@@ -152,9 +152,9 @@ fn van_der_pol_hairer_initial_value_and_step_counts() {
             );
             let (_, pi) = solve(
                 &p,
-                Config {
+                RodasConfig {
                     controller: Controller::PI,
-                    ..Config::default().with_rtol(rtol).with_atol(rtol)
+                    ..RodasConfig::default().with_rtol(rtol).with_atol(rtol)
                 },
                 y0,
                 VanDerPol::T_END,
@@ -175,7 +175,9 @@ fn van_der_pol_unscaled_matches_test_set_reference() {
     let p = VanDerPolMu::new(1000.0);
     let (y, st) = solve(
         &p,
-        Config::default().with_rtol(1e-8).with_atol(1e-8 * 1e-3),
+        RodasConfig::default()
+            .with_rtol(1e-8)
+            .with_atol(1e-8 * 1e-3),
         VanDerPolMu::Y0,
         VanDerPolMu::T_END_MU1000,
     );
@@ -198,7 +200,9 @@ fn van_der_pol_unscaled_matches_test_set_reference() {
 fn hires_matches_test_set_reference() {
     let p = Hires;
     for (rtol, min_scd) in [(1e-8, 6.0), (1e-11, 9.0)] {
-        let cfg = Config::default().with_rtol(rtol).with_atol(1e-4 * rtol);
+        let cfg = RodasConfig::default()
+            .with_rtol(rtol)
+            .with_atol(1e-4 * rtol);
         let (y, st) = solve(&p, cfg, p.initial(), Hires::T_END);
         let digits = scd(&y, &Hires::Y_REF);
         println!(

@@ -5,10 +5,10 @@
 
 use super::common::{max_of, rel_err, scd, sci, solve};
 use peel_solver::problems::{DampedRotation, Hires, Robertson, VanDerPol, VanDerPolMu};
-use peel_solver::{Config, Method};
+use peel_solver::{Method, RodasConfig};
 
-fn r5() -> Config {
-    Config::default().with_method(Method::Rodas5p)
+fn r5() -> RodasConfig {
+    RodasConfig::default().with_method(Method::Rodas5p)
 }
 
 /// Observed orders `log2(e(h)/e(h/2))` of fixed-step runs with `n` steps, for each pair.
@@ -59,7 +59,7 @@ fn fixed_step_order_is_five_on_van_der_pol() {
     let y0 = VanDerPolMu::Y0;
     let (reference, _) = solve(
         &p,
-        Config::default().with_rtol(1e-14).with_atol(1e-14),
+        RodasConfig::default().with_rtol(1e-14).with_atol(1e-14),
         y0,
         2.0,
     );
@@ -138,7 +138,7 @@ fn hires_matches_test_set_reference_in_fewer_steps() {
     let p = Hires;
     for (rtol, min_scd) in [(1e-8, 6.0), (1e-11, 9.0)] {
         let cfg = |m: Method| {
-            Config::default()
+            RodasConfig::default()
                 .with_method(m)
                 .with_rtol(rtol)
                 .with_atol(1e-4 * rtol)

@@ -2,7 +2,7 @@
 
 use super::common::against_flow_derivative;
 use peel_solver::problems::{Lorenz, VanDerPolMu};
-use peel_solver::{Config, JacobianDerivative, Method, Rodas};
+use peel_solver::{JacobianDerivative, Method, Rodas, RodasConfig};
 
 /// The tangent columns integrated with the state (`set_tangents`; they need the Jacobian
 /// derivative the catalogue provides) equal the derivative of the flow,
@@ -20,7 +20,7 @@ fn tangents_equal_the_flow_derivative() {
         t_end: f64,
     ) {
         let tight = || {
-            Config::default()
+            RodasConfig::default()
                 .with_method(method)
                 .with_rtol(1e-12)
                 .with_atol(1e-12)

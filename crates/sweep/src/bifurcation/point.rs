@@ -3,7 +3,7 @@
 use peel_lyapunov::{spectrum, Settings, ZeroMode};
 use peel_model::TapeModel;
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Config, Rodas, StepOutcome};
+use peel_solver::{Rodas, RodasConfig, StepOutcome};
 
 use super::{Band, BifurcationDef, BifurcationPoint};
 use crate::continuation::Step;
@@ -51,7 +51,7 @@ fn fill(
         _ => (model.perturbed_start(def.perturb), true),
     };
     p.final_state = start;
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(def.rtol)
         .with_atol(def.atol)
         .with_tangent_tol(def.tangent_tol, def.tangent_tol)
@@ -96,7 +96,7 @@ fn fill(
 fn record(
     def: &BifurcationDef,
     model: &TapeModel,
-    cfg: &Config,
+    cfg: &RodasConfig,
     start: [f64; 4],
     first: bool,
     p: &mut BifurcationPoint,

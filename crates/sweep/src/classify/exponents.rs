@@ -20,10 +20,10 @@
 use peel_lyapunov::marks::exponent_stderr;
 use peel_lyapunov::psd::{SpectrumSummary, Welch};
 use peel_lyapunov::zero_one::{zero_one_test, ZeroOne};
-use peel_lyapunov::{Blocks, Integrator, Spectrum, Tracker, ZeroMode};
+use peel_lyapunov::{Blocks, Spectrum, Tracker, ZeroMode};
 use peel_model::TapeModel;
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Bdf, Config, Rodas, StepOutcome, TangentFlow};
+use peel_solver::{RodasConfig, SolverError, StepOutcome, TangentFlow, Task};
 
 use super::evidence::{ExponentEvidence, Look};
 use super::section::Section;
@@ -125,19 +125,43 @@ pub(super) fn run(
     model: &TapeModel,
     reached: &Reached,
     s: &ClassifierSettings,
-    cfg: &Config,
+    cfg: &RodasConfig,
     watch: Watch,
 ) -> Result<Measured, ClassifyError> {
-    let (t, y) = (reached.t, reached.y);
-    match s.integrator {
-        Integrator::Rosenbrock => {
-            let solver = Rodas::new(model, cfg.clone(), t, y)?;
-            measure(ctx, model, reached, s, watch, solver)
-        }
-        Integrator::Ndf => {
-            let solver = Bdf::new(model, cfg.clone(), t, y)?;
-            measure(ctx, model, reached, s, watch, solver)
-        }
+    let measurement = Measurement {
+        ctx,
+        model,
+        reached,
+        s,
+        watch,
+    };
+    s.integrator.configure(cfg).run(model, measurement)
+}
+
+/// [`run`]'s arguments, for whichever integrator the settings chose.
+struct Measurement<'c, 'm, 'a> {
+    ctx: &'c mut Ctx<'m>,
+    model: &'a TapeModel,
+    reached: &'a Reached,
+    s: &'a ClassifierSettings,
+    watch: Watch,
+}
+
+impl Task<4> for Measurement<'_, '_, '_> {
+    type Output = Result<Measured, ClassifyError>;
+    fn run<S: TangentFlow<4>>(
+        self,
+        make: impl Fn(f64, [f64; 4]) -> Result<S, SolverError>,
+    ) -> Self::Output {
+        let solver = make(self.reached.t, self.reached.y)?;
+        measure(
+            self.ctx,
+            self.model,
+            self.reached,
+            self.s,
+            self.watch,
+            solver,
+        )
     }
 }
 

@@ -41,7 +41,7 @@ use std::time::Instant;
 
 use peel_lyapunov::Floquet;
 use peel_model::{Params, Stability, TapeModel};
-use peel_solver::{Config, Stats};
+use peel_solver::{RodasConfig, Stats};
 
 pub use attractors::{Fingerprint, Placed, Survey};
 pub use evidence::{
@@ -65,7 +65,7 @@ use verdict::{contradictions, spectrum_indication, zero_one_indication};
 pub(crate) struct Ctx<'m> {
     model: &'m TapeModel,
     s: &'m ClassifierSettings,
-    cfg: Config,
+    cfg: RodasConfig,
     started: Instant,
     stats: Stats,
     ev: Evidence,

@@ -1,7 +1,7 @@
 //! [`ClassifierSettings`]: every threshold the classifier uses, recorded with each verdict.
 
 use peel_lyapunov::Integrator;
-use peel_solver::{Config, Method};
+use peel_solver::{Method, RodasConfig};
 
 use super::starts::StartKind;
 use schemars::JsonSchema;
@@ -189,8 +189,8 @@ impl Default for ClassifierSettings {
 }
 
 impl ClassifierSettings {
-    pub(crate) fn solver_config(&self) -> Config {
-        Config::default()
+    pub(crate) fn solver_config(&self) -> RodasConfig {
+        RodasConfig::default()
             .with_method(self.method)
             .with_rtol(self.rtol)
             .with_atol(self.atol)

@@ -7,9 +7,8 @@
 //! `stationary_windows` windows pass the trend test, at the earliest after that many
 //! windows; at `t_transient_max` the measurement starts anyway, marked not stationary.
 
-use peel_lyapunov::Integrator;
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Bdf, Rodas, StepOutcome, TangentFlow};
+use peel_solver::{SolverError, StepOutcome, Stepper, TangentFlow, Task};
 
 use super::evidence::TransientEvidence;
 use super::section::Section;
@@ -47,20 +46,40 @@ pub(super) fn run(
     t_slow: Option<f64>,
     fixed_point: Option<AtFixedPoint<'_>>,
 ) -> Result<Reached, ClassifyError> {
-    match ctx.s.integrator {
-        Integrator::Rosenbrock => {
-            let solver = Rodas::new(ctx.model, ctx.cfg.clone(), t0, y0)?;
-            follow(ctx, solver, t_slow, fixed_point)
-        }
-        Integrator::Ndf => {
-            let solver = Bdf::new(ctx.model, ctx.cfg.clone(), t0, y0)?;
-            follow(ctx, solver, t_slow, fixed_point)
-        }
+    let integrator = ctx.s.integrator.configure(&ctx.cfg);
+    let model = ctx.model;
+    let transient = Transient {
+        ctx,
+        t0,
+        y0,
+        t_slow,
+        fixed_point,
+    };
+    integrator.run(model, transient)
+}
+
+/// [`run`]'s arguments, for whichever integrator the settings chose.
+struct Transient<'c, 'm, 'f> {
+    ctx: &'c mut Ctx<'m>,
+    t0: f64,
+    y0: [f64; 4],
+    t_slow: Option<f64>,
+    fixed_point: Option<AtFixedPoint<'f>>,
+}
+
+impl Task<4> for Transient<'_, '_, '_> {
+    type Output = Result<Reached, ClassifyError>;
+    fn run<S: TangentFlow<4>>(
+        self,
+        make: impl Fn(f64, [f64; 4]) -> Result<S, SolverError>,
+    ) -> Self::Output {
+        let solver = make(self.t0, self.y0)?;
+        follow(self.ctx, solver, self.t_slow, self.fixed_point)
     }
 }
 
-/// [`run`] on the integrator `solver`, from its current state.
-fn follow<S: TangentFlow<4>>(
+/// [`run`] on the integrator `solver`, from its current state (no tangents are carried).
+fn follow<S: Stepper<4>>(
     ctx: &mut Ctx<'_>,
     mut solver: S,
     t_slow: Option<f64>,
@@ -82,7 +101,7 @@ fn follow<S: TangentFlow<4>>(
     let mut trend = None;
     let mut at_fixed_point = None;
     loop {
-        let out = solver.advance()?;
+        let out = solver.step()?;
         ctx.tick_budget()?;
         if fixed_point.is_some_and(|back| back(solver.y())) {
             at_fixed_point = Some(solver.t());
