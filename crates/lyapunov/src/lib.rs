@@ -14,7 +14,7 @@
 //! `trace J` on the dense output; one exponent is 0 on any bounded non-stationary orbit.
 //!
 //! Where the problem is stiff the tangent columns must be inside the solver's error control
-//! ([`peel_solver::RodasConfig::tangent_error_control`], on by default): with `|hλ| ≫ 1` an
+//! ([`peel_solver::Common::tangent_error_control`], on by default): with `|hλ| ≫ 1` an
 //! L-stable method damps fast directions, unstable ones included, that the state's error
 //! estimate never sees.
 //!
