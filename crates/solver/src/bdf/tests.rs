@@ -47,6 +47,40 @@ fn order_rises_and_the_jacobian_is_reused() {
     assert!(st.n_jac * 20 < st.n_accepted, "{st:?}");
 }
 
+/// [`BdfConfig::max_order`] bounds the order selection, for both formulas, and an order
+/// outside 1–5 is refused.
+#[test]
+fn the_highest_order_is_honoured() {
+    let case = DampedRotation::default();
+    let p = case.problem();
+    let common = Common::default().with_rtol(1e-10).with_atol(1e-10);
+    for cfg in [
+        BdfConfig::ndf(common.clone()),
+        BdfConfig::bdf(common.clone()),
+    ] {
+        let mut s = Bdf::new(&p, cfg.with_max_order(2), 0.0, case.initial()).unwrap();
+        let mut max_order = 0;
+        while s.t() < 2.0 {
+            s.step_until(2.0).unwrap();
+            max_order = max_order.max(s.order());
+        }
+        assert_eq!(max_order, 2);
+    }
+    let r = Bdf::new(
+        &p,
+        BdfConfig::ndf(common).with_max_order(6),
+        0.0,
+        case.initial(),
+    );
+    assert!(matches!(
+        r,
+        Err(SolverError::InvalidConfig {
+            field: "max_order",
+            ..
+        })
+    ));
+}
+
 /// The dense output between steps against the closed form, to a few tolerances.
 #[test]
 fn dense_output_inside_the_last_step() {
