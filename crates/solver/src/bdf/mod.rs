@@ -151,6 +151,8 @@ impl<'a, P: Problem<N>, const N: usize> Bdf<'a, P, N> {
     }
 
     /// The plain BDFs (`κ = 0`, orders 1–5) with the settings `common`.
+    // Named for the formulas it builds, as `Bdf::ndf` is; the type is named for the family.
+    #[allow(clippy::self_named_constructors)]
     pub fn bdf(problem: &'a P, common: Common, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
         Self::new(problem, BdfConfig::bdf(common), t0, y0)
     }
