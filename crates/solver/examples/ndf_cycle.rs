@@ -11,7 +11,7 @@
 
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector, StepView};
-use peel_solver::{Bdf, Config, Rodas, StepOutcome};
+use peel_solver::{Bdf, Rodas, RodasConfig, StepOutcome};
 
 const ON_CYCLE: [f64; 4] = [
     -0.233_642_318_355_493_6,
@@ -45,7 +45,7 @@ fn main() {
     let t_end: f64 = a.get(1).map_or(20.0, |s| s.parse().expect("T"));
     let which = a.get(2).map_or("ndf", String::as_str);
     let model = TapeModel::new(Params::new(1e-2, 1e-4, 4.0).expect("parameters")).expect("model");
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(rtol)
         .with_atol(rtol * 1e-2)
         .with_max_steps(u64::MAX);
@@ -58,9 +58,9 @@ fn main() {
         r.set_stop_time(t_end).expect("stop");
         crossings(r, |s| s.step().expect("step"))
     } else {
-        let mut b = Bdf::new(&model, cfg, 0.0, ON_CYCLE).expect("NDF");
+        let mut b = Bdf::ndf(&model, cfg.common.clone(), 0.0, ON_CYCLE).expect("NDF");
         b.set_stop_time(t_end).expect("stop");
-        crossings(b, |s| s.advance().expect("step"))
+        crossings(b, |s| s.step().expect("step"))
     };
     let n = pts.len();
     assert!(n > 200 + LAG, "only {n} crossings");
@@ -94,7 +94,7 @@ fn main() {
 /// state perturbed by `kick` (relative).
 fn kicked_rodas(
     model: &TapeModel,
-    cfg: &Config,
+    cfg: &RodasConfig,
     t_end: f64,
     kick: f64,
     every: f64,

@@ -7,7 +7,7 @@
 //! (defaults 1e-10, one period 0.2343 s, 3), from the committed sweep's `final_state`.
 
 use peel_model::{Params, TapeModel};
-use peel_solver::{Bdf, Config, Rodas};
+use peel_solver::{Bdf, Rodas, RodasConfig};
 
 const ON_CYCLE: [f64; 4] = [
     -0.233_642_318_355_493_6,
@@ -26,11 +26,11 @@ fn main() {
     let ratio = a.get(2).copied().unwrap_or(3.0);
     let atol = rtol * 1e-2;
     let model = TapeModel::new(Params::new(1e-2, 1e-4, 4.0).expect("parameters")).expect("model");
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(rtol)
         .with_atol(atol)
         .with_max_steps(u64::MAX);
-    let mut b = Bdf::new(&model, cfg, 0.0, ON_CYCLE).expect("NDF");
+    let mut b = Bdf::ndf(&model, cfg.common.clone(), 0.0, ON_CYCLE).expect("NDF");
     b.set_stop_time(t_end).expect("stop");
     let norm = |e: &[f64; 4], y: &[f64; 4]| {
         ((0..4)
@@ -43,9 +43,9 @@ fn main() {
     let mut hist = [0u64; 8];
     while b.t() < t_end {
         let order = b.order();
-        b.advance().expect("NDF step");
+        b.step().expect("NDF step");
         let (t0, t1) = (b.t_prev(), b.t());
-        let rcfg = Config::default()
+        let rcfg = RodasConfig::default()
             .with_rtol(1e-13)
             .with_atol(1e-15)
             .with_h0((t1 - t0) / 4.0);

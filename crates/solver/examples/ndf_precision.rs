@@ -13,7 +13,7 @@
 
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector, StepView};
-use peel_solver::{Bdf, Config, Rodas, StepOutcome};
+use peel_solver::{Bdf, Rodas, RodasConfig, StepOutcome};
 
 /// `final_state` of (1e-2, 1e-4, 4) in results/paper-fig5/points.jsonl.
 const ON_CYCLE: [f64; 4] = [
@@ -33,8 +33,8 @@ const PERIOD: f64 = 0.234_254_990_732_210_9;
 /// it no integrator's do at rtol ≥ 1e-12.
 const BEFORE_SLIP: f64 = 0.0387;
 
-fn cfg(rtol: f64) -> Config {
-    Config::default()
+fn cfg(rtol: f64) -> RodasConfig {
+    RodasConfig::default()
         .with_rtol(rtol)
         .with_atol(rtol * 1e-2)
         .with_max_steps(u64::MAX)
@@ -79,12 +79,12 @@ fn error(pts: &[[f64; 4]], want: &[[f64; 4]], t: f64) -> f64 {
 }
 
 fn ndf(model: &TapeModel, rtol: f64) -> (Vec<[f64; 4]>, u64) {
-    let mut s = Bdf::new(model, cfg(rtol), 0.0, ON_CYCLE).expect("NDF");
+    let mut s = Bdf::ndf(model, cfg(rtol).common, 0.0, ON_CYCLE).expect("NDF");
     s.set_stop_time(T_END).expect("stop");
     let mut steps = 0;
     let pts = crossings(s, |s| {
         steps += 1;
-        s.advance().expect("NDF")
+        s.step().expect("NDF")
     });
     (pts, steps)
 }

@@ -8,7 +8,7 @@
 
 use peel_model::{Params, TapeModel};
 use peel_solver::events::StepView;
-use peel_solver::{Bdf, Config, Rodas, StepOutcome, Tol};
+use peel_solver::{Bdf, Rodas, RodasConfig, StepOutcome, Tol};
 
 const ON_CYCLE: [f64; 4] = [
     -0.233_642_318_355_493_6,
@@ -22,7 +22,7 @@ fn main() {
     let num = |i: usize, d: f64| a.get(i).map_or(d, |s| s.parse().expect("a number"));
     let (rtol, t_end, jump) = (num(0, 1e-10), num(1, 1.0), num(2, 10.0));
     let model = TapeModel::new(Params::new(1e-2, 1e-4, 4.0).expect("parameters")).expect("model");
-    let cfg = Config::default()
+    let cfg = RodasConfig::default()
         .with_rtol(rtol)
         .with_atol(rtol * 1e-2)
         .with_max_steps(u64::MAX);
@@ -31,13 +31,13 @@ fn main() {
         s.set_stop_time(t_end).expect("stop");
         track(&model, &cfg, s, |s| (0, s.step().expect("Rodas4")), jump);
     } else {
-        let mut s = Bdf::new(&model, cfg.clone(), 0.0, ON_CYCLE).expect("NDF");
+        let mut s = Bdf::ndf(&model, cfg.common.clone(), 0.0, ON_CYCLE).expect("NDF");
         s.set_stop_time(t_end).expect("stop");
         track(
             &model,
             &cfg,
             s,
-            |s| (s.order(), s.advance().expect("NDF")),
+            |s| (s.order(), s.step().expect("NDF")),
             jump,
         );
     }
@@ -45,12 +45,12 @@ fn main() {
 
 fn track<S: StepView<4>>(
     model: &TapeModel,
-    cfg: &Config,
+    cfg: &RodasConfig,
     mut s: S,
     mut adv: impl FnMut(&mut S) -> (usize, StepOutcome),
     jump: f64,
 ) {
-    let rt = match cfg.rtol {
+    let rt = match cfg.common.rtol {
         Tol::Scalar(x) => x,
         Tol::Vector(_) => unreachable!("a scalar rtol"),
     };

@@ -7,7 +7,7 @@
 
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector};
-use peel_solver::{Bdf, Config, Rodas, StepOutcome};
+use peel_solver::{Bdf, Rodas, RodasConfig, StepOutcome};
 
 /// `final_state` of (1e-2, 1e-4, 4) in results/paper-fig5/points.jsonl.
 const ON_CYCLE: [f64; 4] = [
@@ -19,8 +19,8 @@ const ON_CYCLE: [f64; 4] = [
 const T_END: f64 = 0.04;
 const CROSSING: usize = 17;
 
-fn cfg(rtol: f64) -> Config {
-    Config::default()
+fn cfg(rtol: f64) -> RodasConfig {
+    RodasConfig::default()
         .with_rtol(rtol)
         .with_atol(rtol * 1e-2)
         .with_max_steps(u64::MAX)
@@ -36,10 +36,10 @@ fn section(model: &TapeModel, rtol: f64, ndf: bool) -> Vec<[f64; 3]> {
         }
     };
     if ndf {
-        let mut s = Bdf::new(model, cfg(rtol), 0.0, ON_CYCLE).unwrap();
+        let mut s = Bdf::ndf(model, cfg(rtol).common, 0.0, ON_CYCLE).unwrap();
         s.set_stop_time(T_END).unwrap();
         ev.prime(&s);
-        while s.advance().unwrap() == StepOutcome::Stepped {
+        while s.step().unwrap() == StepOutcome::Stepped {
             push(ev.check(&s));
         }
         push(ev.check(&s));

@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use peel_model::TapeModel;
-use peel_solver::{Config, Stats};
+use peel_solver::{RodasConfig, Stats};
 
 use crate::record::{ClassifierSettings, Evidence};
 use crate::ClassifyError;
@@ -13,7 +13,7 @@ use crate::ClassifyError;
 pub(crate) struct Ctx<'m> {
     pub(super) model: &'m TapeModel,
     pub(super) s: &'m ClassifierSettings,
-    pub(super) cfg: Config,
+    pub(super) cfg: RodasConfig,
     pub(super) started: Instant,
     pub(super) stats: Stats,
     pub(super) ev: Evidence,

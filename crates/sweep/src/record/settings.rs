@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use peel_lyapunov::Integrator;
-use peel_solver::{Config, Method};
+use peel_solver::{Method, RodasConfig};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -197,8 +197,8 @@ impl Default for ClassifierSettings {
 }
 
 impl ClassifierSettings {
-    pub(crate) fn solver_config(&self) -> Config {
-        Config::default()
+    pub(crate) fn solver_config(&self) -> RodasConfig {
+        RodasConfig::default()
             .with_method(self.method)
             .with_rtol(self.rtol)
             .with_atol(self.atol)
