@@ -1,9 +1,8 @@
-//! The front ends' shared layer: the command line's flags validated into the libraries'
-//! types ([`cli`]), how errors are reported ([`report`]) and the JSON some commands print
-//! ([`json`]). The `peel` binary
-//! (`src/main.rs`, with the commands in `cmd/`) and the Python package (`python/`) both
-//! go through it, so a bad parameter gets the same message from either.
+//! The command line's shared layer: the flags, parsed by clap and handed to the libraries'
+//! checks ([`cli`]), and how errors are reported with the flags that settle them
+//! ([`report`]). The `peel` binary (`src/main.rs`, with the commands in `cmd/`) is built on
+//! it; the Python package (`python/`) calls the libraries' checks directly, so a bad
+//! parameter gets the same error from either.
 
 pub mod cli;
-pub mod json;
 pub mod report;

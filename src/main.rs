@@ -1,7 +1,7 @@
-//! `peel`: the command-line front end. Raw flags are turned into validated settings in
-//! [`cli`], the commands in [`cmd`] call the library crates, and [`report`] maps errors to
+//! `peel`: the command-line front end. The flags are parsed in [`cli`] and checked by the
+//! libraries, the commands in [`cmd`] call the library crates, and [`report`] maps errors to
 //! exit codes (2 for the user's, 1 for failures). `cli` and `report` are the package's
-//! library (`src/lib.rs`), which the Python package shares.
+//! library (`src/lib.rs`).
 
 mod cmd;
 

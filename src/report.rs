@@ -1,9 +1,10 @@
 //! How the front end reports: usage errors (exit code 2) against failures (exit code 1),
-//! durations, and point labels.
+//! the libraries' errors with the flags that settle them, durations, and point labels.
 
 use std::process::ExitCode;
 
 use peel_figures::FigureError;
+use peel_sweep::request::RangeError;
 use peel_sweep::SweepError;
 
 pub use peel_figures::{point_label, LabelStyle};
@@ -25,12 +26,47 @@ pub fn usage(msg: impl Into<String>) -> anyhow::Error {
     UsageError(msg.into()).into()
 }
 
+/// A library's setting out of range, named as the flag that sets it.
+impl From<RangeError> for UsageError {
+    fn from(e: RangeError) -> Self {
+        UsageError(e.message(flag))
+    }
+}
+
+/// The flag of a library's setting: `t_end` is `--t-end`.
+pub fn flag(name: &str) -> String {
+    format!("--{}", name.replace('_', "-"))
+}
+
 /// Errors in the user's definition or output directory exit with 2, the rest with 1.
 pub fn sweep_err(e: SweepError) -> anyhow::Error {
     if e.is_usage() {
-        usage(e.to_string())
+        usage(sweep_message(&e))
     } else {
         e.into()
+    }
+}
+
+/// A sweep error's message with the flags that settle it: what the library says in its own
+/// words ("another output directory", "start afresh") as `--out DIR` and `--force-new`.
+pub fn sweep_message(e: &SweepError) -> String {
+    match e {
+        SweepError::Changed {
+            dir,
+            found,
+            expected,
+        } => format!(
+            "{} holds a different sweep (fingerprint {found}, this definition has {expected}); \
+             use a new output directory (--out DIR) or --force-new to move the old one aside",
+            dir.display()
+        ),
+        SweepError::Unidentified { dir, reason } => format!(
+            "{} has points but no valid sweep.json ({reason}); use a new output directory \
+             (--out DIR) or --force-new to move it aside",
+            dir.display()
+        ),
+        SweepError::ShardSpec { spec, message } => format!("--shard {spec}: {message}"),
+        e => e.to_string(),
     }
 }
 
@@ -43,12 +79,16 @@ pub fn fig_err(e: FigureError) -> anyhow::Error {
     }
 }
 
-/// Prints the first line of `e` after `peel: ` and gives its exit code: 2 for a usage error
-/// or a parameter the model refused, else 1.
+/// Prints the first line of `e` after `peel: ` and gives its exit code: 2 for a usage error,
+/// a setting out of range or a parameter the model refused, else 1.
 pub fn fail(e: &anyhow::Error) -> ExitCode {
     let usage = e.downcast_ref::<UsageError>().is_some()
+        || e.downcast_ref::<RangeError>().is_some()
         || e.downcast_ref::<peel_model::ModelError>().is_some();
-    let msg = format!("{e:#}");
+    let msg = match e.downcast_ref::<RangeError>() {
+        Some(r) => r.message(flag),
+        None => format!("{e:#}"),
+    };
     eprintln!("peel: {}", msg.lines().next().unwrap_or(""));
     ExitCode::from(if usage { 2 } else { 1 })
 }

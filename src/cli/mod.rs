@@ -1,6 +1,7 @@
-//! The command line (clap), split by command family, and its validation into the settings
-//! the libraries take: a point into `Params`, the constants into `Constants`, the
-//! tolerances into a solver `Config`, each checked once, here.
+//! The command line (clap), split by command family. The flags are parsed here and checked
+//! by the libraries that take them: a point by `Params`, the tolerances, a trajectory's or
+//! a spectrum's settings, the threads and the shard by `peel_sweep::request`, whose errors
+//! [`crate::report`] names by their flags.
 //!
 //! Every option that takes a value accepts a negative number as that value (`-V -1`,
 //! `-I -1e-3`), so that it reaches the check that names the problem, rather than clap taking
@@ -20,10 +21,7 @@ use clap::{Command as ClapCommand, CommandFactory, FromArgMatches, Parser, Subco
 
 pub use bifurcation::BifurcationArgs;
 pub use cluster::{MergeArgs, SlurmArgs};
-pub use model::{
-    FloquetArgs, Format, IntegratorArg, LyapunovArgs, LyapunovRun, SimulateArgs, SimulateRun,
-    StabilityArgs,
-};
+pub use model::{FloquetArgs, Format, IntegratorArg, LyapunovArgs, SimulateArgs, StabilityArgs};
 pub use plot::{
     DaeArgs, ForceArgs, HistoryArgs, PaperArgs, PhaseArgs, PlotArgs, PlotCommand, SweepPlotArgs,
 };
@@ -100,4 +98,35 @@ fn negative_numbers(cmd: ClapCommand) -> ClapCommand {
         }
     })
     .mut_subcommands(negative_numbers)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeMap;
+
+    use super::*;
+
+    /// The defaults of the point commands' flags are the libraries' table, which the Python
+    /// package's defaults are tested against: the two front ends agree.
+    #[test]
+    fn point_defaults_are_the_libraries() {
+        let cli = Cli::command();
+        for command in ["simulate", "lyapunov", "stability", "classify"] {
+            let sub = cli.find_subcommand(command).expect("a command");
+            let flags: BTreeMap<String, String> = sub
+                .get_arguments()
+                .filter(|a| !a.get_default_values().is_empty() && a.get_id() != "format")
+                .map(|a| {
+                    let v = a.get_default_values()[0].to_string_lossy().into_owned();
+                    (a.get_id().to_string(), v)
+                })
+                .collect();
+            let table: BTreeMap<String, String> = peel_sweep::request::defaults(command)
+                .expect("a point command")
+                .into_iter()
+                .map(|(k, v)| (k.to_string(), v))
+                .collect();
+            assert_eq!(flags, table, "{command}");
+        }
+    }
 }

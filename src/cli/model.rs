@@ -3,12 +3,10 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use peel_lyapunov::{Integrator, Settings, ZeroMode};
-use peel_model::dae_study::Grid;
-use peel_model::Params;
-use peel_solver::Config;
+use peel_lyapunov::{Integrator, ZeroMode};
+use peel_sweep::request::{Lyapunov, LyapunovRun, Simulate, SimulateRun};
 
-use super::point::{non_negative, perturb, positive, PointArgs, TolArgs};
+use super::point::{PointArgs, TolArgs};
 use crate::report::UsageError;
 
 /// How `peel simulate` writes the trajectory.
@@ -30,16 +28,16 @@ pub struct SimulateArgs {
     #[command(flatten)]
     pub point: PointArgs,
     /// End time (s).
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = Simulate::DEFAULT.t_end)]
     pub t_end: f64,
     /// Time discarded before output starts (s).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = Simulate::DEFAULT.transient)]
     pub transient: f64,
     /// Output sampling interval (s), from the dense output.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = Simulate::DEFAULT.dt)]
     pub dt: f64,
     /// Relative perturbation of v at the fixed point, the initial state.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = Simulate::DEFAULT.perturb)]
     pub perturb: f64,
     #[command(flatten)]
     pub tol: TolArgs,
@@ -66,27 +64,27 @@ pub struct LyapunovArgs {
     #[command(flatten)]
     pub point: PointArgs,
     /// Measured time (s) after the transients.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = Lyapunov::DEFAULT.t_end)]
     pub t_end: f64,
     /// State-only transient (s).
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = Lyapunov::DEFAULT.transient)]
     pub transient: f64,
     /// Tangent transient (s): tangents align before they are counted.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = Lyapunov::DEFAULT.tangent_transient)]
     pub tangent_transient: f64,
     /// Number of exponents.
-    #[arg(long, short = 'k', default_value_t = 4)]
+    #[arg(long, short = 'k', default_value_t = Lyapunov::DEFAULT.k)]
     pub k: usize,
     /// Re-orthonormalisation interval (s); 0 = every step.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = Lyapunov::DEFAULT.tau)]
     pub tau: f64,
     /// Blocks for the standard errors.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = Lyapunov::DEFAULT.blocks)]
     pub blocks: usize,
     #[command(flatten)]
     pub tol: TolArgs,
     /// Relative (and absolute) tolerance of the tangent columns.
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = Lyapunov::DEFAULT.tangent_tol)]
     pub tangent_tol: f64,
     /// Leave the tangent columns out of the error control (wrong where stiff; for comparison).
     #[arg(long)]
@@ -112,13 +110,13 @@ pub struct LyapunovArgs {
     #[arg(long, value_enum, default_value_t = IntegratorArg::Rosenbrock)]
     pub integrator: IntegratorArg,
     /// Relative perturbation of v at the fixed point, the initial state.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = Lyapunov::DEFAULT.perturb)]
     pub perturb: f64,
     /// Write the running estimates (CSV: t,lambda1,...).
     #[arg(long)]
     pub history: Option<PathBuf>,
     /// Interval of the running estimates in --history (s).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = Lyapunov::DEFAULT.history_dt)]
     pub history_dt: f64,
     #[arg(long)]
     pub json: bool,
@@ -150,94 +148,59 @@ pub struct FloquetArgs {
     pub json: bool,
 }
 
-/// What `peel simulate` (and the Python `peel.simulate`) runs, validated.
-#[derive(Debug, Clone)]
-pub struct SimulateRun {
-    pub params: Params,
-    /// The output samples: every `dt` from the end of the transient to `t_end`.
-    pub grid: Grid,
-    /// Relative raise of `v` at the fixed point, the initial state.
-    pub perturb: f64,
-    pub config: Config,
-}
-
 impl SimulateArgs {
+    /// The run the flags ask for.
+    pub fn request(&self) -> Simulate {
+        Simulate {
+            t_end: self.t_end,
+            transient: self.transient,
+            dt: self.dt,
+            perturb: self.perturb,
+            tol: self.tol.tolerances(),
+        }
+    }
+
     /// Checks the flags, in the order their errors are reported.
     pub fn validated(&self) -> Result<SimulateRun, UsageError> {
         let params = self.point.params()?;
-        positive("t-end", self.t_end)?;
-        positive("dt", self.dt)?;
-        non_negative("transient", self.transient)?;
-        if self.transient >= self.t_end {
-            return Err(UsageError(format!(
-                "--transient ({}) must be below --t-end ({})",
-                self.transient, self.t_end
-            )));
-        }
-        let perturb = perturb(self.perturb)?;
-        let config = self.tol.config()?;
-        let grid = Grid {
-            from: self.transient,
-            t_end: self.t_end,
-            dt: self.dt,
-        };
-        Ok(SimulateRun {
-            params,
-            grid,
-            perturb,
-            config,
-        })
+        Ok(self.request().validated(params)?)
     }
 }
 
-/// What `peel lyapunov` (and the Python `peel.lyapunov`) runs, validated; the spectrum
-/// settings are checked by `peel_lyapunov::spectrum` itself.
-#[derive(Debug, Clone)]
-pub struct LyapunovRun {
-    pub params: Params,
-    pub config: Config,
-    pub settings: Settings,
-}
-
 impl LyapunovArgs {
-    /// Checks the flags, in the order their errors are reported; `history` asks for the
-    /// running estimates every `history_dt` (the CLI's `--history FILE`).
-    pub fn validated(&self, history: bool) -> Result<LyapunovRun, UsageError> {
-        let params = self.point.params()?;
-        positive("t-end", self.t_end)?;
-        positive("tangent-tol", self.tangent_tol)?;
-        non_negative("history-dt", self.history_dt)?;
-        let cap = (!self.no_growth_cap).then_some(self.growth_cap);
-        let config = self
-            .tol
-            .config()?
-            .with_tangent_tol(self.tangent_tol, self.tangent_tol)
-            .with_tangent_error_control(!self.no_tangent_control)
-            .with_tangent_growth_cap(cap);
-        let zero = if self.measured_zero {
-            ZeroMode::Measured
-        } else {
-            ZeroMode::Exact
-        };
-        let settings = Settings {
-            k: self.k,
-            zero,
+    /// The spectrum the flags ask for; `history`: the running estimates every
+    /// `--history-dt` (the CLI's `--history FILE`).
+    pub fn request(&self, history: bool) -> Lyapunov {
+        Lyapunov {
+            t_end: self.t_end,
             transient: self.transient,
             tangent_transient: self.tangent_transient,
-            t_measure: self.t_end,
+            k: self.k,
             tau: self.tau,
-            n_blocks: self.blocks,
-            history_dt: if history { self.history_dt } else { 0.0 },
+            blocks: self.blocks,
+            tol: self.tol.tolerances(),
+            tangent_tol: self.tangent_tol,
+            tangent_control: !self.no_tangent_control,
+            growth_cap: (!self.no_growth_cap).then_some(self.growth_cap),
+            zero: if self.measured_zero {
+                ZeroMode::Measured
+            } else {
+                ZeroMode::Exact
+            },
             last_from_trace: self.last_from_trace,
             integrator: match self.integrator {
                 IntegratorArg::Rosenbrock => Integrator::Rosenbrock,
                 IntegratorArg::Ndf => Integrator::Ndf,
             },
-        };
-        Ok(LyapunovRun {
-            params,
-            config,
-            settings,
-        })
+            perturb: self.perturb,
+            history_dt: self.history_dt,
+            history,
+        }
+    }
+
+    /// Checks the flags, in the order their errors are reported.
+    pub fn validated(&self, history: bool) -> Result<LyapunovRun, UsageError> {
+        let params = self.point.params()?;
+        Ok(self.request(history).validated(params)?)
     }
 }

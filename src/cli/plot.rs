@@ -225,7 +225,7 @@ impl OutArgs {
 impl ForceArgs {
     /// `--v-max`, checked.
     pub fn v_max(&self) -> Result<f64, UsageError> {
-        positive("v-max", self.v_max)
+        positive("v_max", self.v_max)
     }
 }
 
@@ -279,8 +279,8 @@ impl HistoryArgs {
     /// needs (one read back from `--from-csv` needs none of them).
     pub fn run_settings(&self) -> Result<(f64, f64), UsageError> {
         let p = perturb(self.perturb)?;
-        let tangent_tol = positive("tangent-tol", self.tangent_tol)?;
-        positive("history-dt", self.history_dt)?;
+        let tangent_tol = positive("tangent_tol", self.tangent_tol)?;
+        positive("history_dt", self.history_dt)?;
         Ok((p, tangent_tol))
     }
 }

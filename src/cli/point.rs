@@ -1,9 +1,10 @@
 //! The flags every computing command shares, a parameter point, the constants and the
-//! tolerances, and their validation into the libraries' types, done here once.
+//! tolerances, handed to the libraries' checks (`Params`, `peel_sweep::request`).
 
 use clap::Args;
 use peel_model::{Constants, Params};
 use peel_solver::{Config, Method};
+use peel_sweep::request::{self, Tolerances};
 
 use crate::report::UsageError;
 
@@ -61,14 +62,14 @@ impl ConstArgs {
 #[derive(Debug, Clone, Args)]
 pub struct TolArgs {
     /// Relative tolerance of the state.
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value_t = Tolerances::DEFAULT.rtol)]
     pub rtol: f64,
     /// Absolute tolerance of the state.
-    #[arg(long, default_value_t = 1e-10)]
+    #[arg(long, default_value_t = Tolerances::DEFAULT.atol)]
     pub atol: f64,
     /// The Rosenbrock method: rodas4 (order 4, the default) or rodas5p (order 5, fewer steps
     /// at tight tolerances).
-    #[arg(long, default_value = "rodas4", value_parser = parse_method)]
+    #[arg(long, default_value = Tolerances::DEFAULT.method.name(), value_parser = parse_method)]
     pub method: Method,
 }
 
@@ -77,46 +78,31 @@ fn parse_method(s: &str) -> Result<Method, String> {
 }
 
 impl TolArgs {
+    pub fn tolerances(&self) -> Tolerances {
+        Tolerances {
+            rtol: self.rtol,
+            atol: self.atol,
+            method: self.method,
+        }
+    }
+
     /// The solver's configuration with these tolerances.
     pub fn config(&self) -> Result<Config, UsageError> {
-        positive("rtol", self.rtol)?;
-        non_negative("atol", self.atol)?;
-        Ok(Config::default()
-            .with_method(self.method)
-            .with_rtol(self.rtol)
-            .with_atol(self.atol))
+        Ok(self.tolerances().config()?)
     }
 }
 
-/// `--NAME` must be finite and positive.
-pub fn positive(name: &str, v: f64) -> Result<f64, UsageError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(UsageError(format!(
-            "--{name} must be finite and > 0, got {v}"
-        )))
-    }
+/// `--NAME` (`name` in the library's words, `t_max`) must be finite and positive.
+pub fn positive(name: &'static str, v: f64) -> Result<f64, UsageError> {
+    Ok(request::positive(name, v)?)
 }
 
 /// `--NAME` must be finite and not negative.
-pub fn non_negative(name: &str, v: f64) -> Result<f64, UsageError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(UsageError(format!(
-            "--{name} must be finite and >= 0, got {v}"
-        )))
-    }
+pub fn non_negative(name: &'static str, v: f64) -> Result<f64, UsageError> {
+    Ok(request::non_negative(name, v)?)
 }
 
 /// `--perturb`, the relative raise of `v` at the fixed point: the start must keep `v > 0`.
 pub fn perturb(p: f64) -> Result<f64, UsageError> {
-    if p.is_finite() && p > -1.0 {
-        Ok(p)
-    } else {
-        Err(UsageError(format!(
-            "--perturb must be finite and > -1, got {p}"
-        )))
-    }
+    Ok(request::perturbation(p)?)
 }

@@ -5,10 +5,11 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use peel_figures::diagram::{DiagramOptions, View};
+use peel_sweep::request::{self, ShardSource};
 use peel_sweep::{ClassifierSettings, Shard};
 
 use super::point::PointArgs;
-use crate::report::UsageError;
+use crate::report::{self, UsageError};
 
 #[derive(Debug, Args)]
 pub struct ClassifyArgs {
@@ -128,11 +129,7 @@ impl DiagramArgs {
 
 /// `--threads`: `None` for all cores (0 to the runner), else at least 1.
 pub fn threads(t: Option<usize>) -> Result<usize, UsageError> {
-    match t {
-        None => Ok(0),
-        Some(0) => Err(UsageError("--threads must be at least 1".into())),
-        Some(n) => Ok(n),
-    }
+    Ok(request::threads(t)?)
 }
 
 /// `--settings FILE`: the classifier's settings, missing fields at their defaults.
@@ -148,13 +145,14 @@ impl SweepArgs {
     /// The shard of this run: `--shard I/N`, else the Slurm array task's, else none; with
     /// where it came from.
     pub fn shard(&self) -> Result<Option<(Shard, &'static str)>, UsageError> {
-        if let Some(s) = &self.shard {
-            return Shard::parse(s)
-                .map(|s| Some((s, "--shard")))
-                .map_err(|e| UsageError(format!("--shard {s}: {e}")));
-        }
-        Shard::from_slurm_env(|k| std::env::var(k).ok())
-            .map(|s| s.map(|s| (s, "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT")))
-            .map_err(UsageError)
+        let found = request::shard(self.shard.as_deref(), |k| std::env::var(k).ok())
+            .map_err(|e| UsageError(report::sweep_message(&e)))?;
+        Ok(found.map(|(s, from)| {
+            let from = match from {
+                ShardSource::Spec => "--shard",
+                ShardSource::SlurmArray => "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT",
+            };
+            (s, from)
+        }))
     }
 }

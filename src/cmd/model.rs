@@ -91,7 +91,7 @@ pub fn stability(a: StabilityArgs) -> Result<ExitCode> {
     let model = TapeModel::new(a.point.params()?)?;
     let st = model.stability()?;
     if a.json {
-        println!("{}", peel::json::stability(&st));
+        println!("{}", peel_sweep::request::json::stability(&st));
     } else {
         let fp = st.fixed_point;
         println!(
@@ -149,13 +149,12 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
         &settings,
         Some(&mut obs),
     )
-    .map_err(|e| match e {
-        peel_lyapunov::LyapunovError::InvalidSettings { .. }
-        | peel_lyapunov::LyapunovError::NoFlow { .. }
-        | peel_lyapunov::LyapunovError::Solver(peel_solver::SolverError::InvalidConfig {
-            ..
-        }) => usage(e.to_string()),
-        e => anyhow::Error::from(e),
+    .map_err(|e| {
+        if e.is_usage() {
+            usage(e.to_string())
+        } else {
+            anyhow::Error::from(e)
+        }
     })?;
     pb.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
@@ -163,7 +162,7 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
         peel_figures::write_csv(p, a.k, &sp.history).map_err(fig_err)?;
     }
     if a.json {
-        println!("{}", peel::json::lyapunov(&sp, wall));
+        println!("{}", peel_sweep::request::json::lyapunov(&sp, wall));
     } else {
         println!(
             "Lyapunov exponents (1/s), measured over {:.1} s:",
@@ -231,9 +230,9 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
 
 pub fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
     let model = TapeModel::new(a.point.params()?)?;
-    positive("t-max", a.t_max)?;
+    positive("t_max", a.t_max)?;
     non_negative("transient", a.transient)?;
-    positive("tangent-tol", a.tangent_tol)?;
+    positive("tangent_tol", a.tangent_tol)?;
     let cfg = a
         .tol
         .config()?

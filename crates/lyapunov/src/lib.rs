@@ -74,3 +74,17 @@ pub enum LyapunovError {
     )]
     NoFlow { t: f64 },
 }
+
+impl LyapunovError {
+    /// Whether the error is in what the caller asked for (a setting, a tolerance, a start
+    /// on an equilibrium with the exact zero) rather than a failure of the run: front ends
+    /// give these exit code 2.
+    pub fn is_usage(&self) -> bool {
+        matches!(
+            self,
+            LyapunovError::InvalidSettings { .. }
+                | LyapunovError::NoFlow { .. }
+                | LyapunovError::Solver(SolverError::InvalidConfig { .. })
+        )
+    }
+}

@@ -46,7 +46,8 @@ pub enum SweepError {
     /// The output directory holds the results of a different sweep definition.
     #[error(
         "{} holds a different sweep (fingerprint {found}, this definition has {expected}); \
-         use a new output directory (--out DIR) or --force-new to move the old one aside",
+         use another output directory, or start afresh (force_new), which moves the old one \
+         aside",
         dir.display()
     )]
     Changed {
@@ -57,8 +58,8 @@ pub enum SweepError {
     /// The output directory has a `points.jsonl` but no (readable) `sweep.json`, so it cannot
     /// be told whether the points belong to this definition.
     #[error(
-        "{} has points but no valid sweep.json ({reason}); use a new output directory \
-         (--out DIR) or --force-new to move it aside",
+        "{} has points but no valid sweep.json ({reason}); use another output directory, or \
+         start afresh (force_new), which moves it aside",
         dir.display()
     )]
     Unidentified { dir: PathBuf, reason: String },
@@ -78,6 +79,12 @@ pub enum SweepError {
     /// shard file without its `shard.<I>.json`, …).
     #[error("{}: {message}", path.display())]
     ShardConflict { path: PathBuf, message: String },
+    /// A shard given as text (`I/N`) that is not one.
+    #[error("shard {spec}: {message}")]
+    ShardSpec { spec: String, message: String },
+    /// The Slurm array task's variables do not name a shard.
+    #[error("{message}")]
+    SlurmShard { message: String },
     /// Another run is writing the points file (it holds the file's lock): a second writer
     /// would compute every point again. `holder` says who (pid, host, start, command).
     #[error(
@@ -133,6 +140,8 @@ impl SweepError {
                 | SweepError::Unidentified { .. }
                 | SweepError::ForeignShard { .. }
                 | SweepError::ShardConflict { .. }
+                | SweepError::ShardSpec { .. }
+                | SweepError::SlurmShard { .. }
                 | SweepError::Busy { .. }
                 | SweepError::Corrupt { .. }
                 | SweepError::NoPoints { .. }

@@ -15,6 +15,8 @@
 //! - [`refine`]: refined sweeps, level by level where the classes change: the lattice of
 //!   points, the [`refine::Plan`] of levels from the results, the split rule
 //!   ([`refine::same_region`]).
+//! - [`request`]: what the front ends ask for, checked: the tolerances, a trajectory or a
+//!   Lyapunov spectrum of one point, a sweep's threads and shard ([`request::RangeError`]).
 //! - [`schema`]: the JSON Schemas of definitions, settings, points lines and summaries.
 //! - [`table`]: the points as flattened, typed columns; [`parquet`] writes them to
 //!   `points.parquet` when a sweep or a merge finishes.
@@ -52,6 +54,7 @@ mod lock;
 pub mod merge;
 pub mod parquet;
 pub mod refine;
+pub mod request;
 mod result;
 pub mod runner;
 pub mod schema;

@@ -266,7 +266,9 @@ fn a_changed_definition_is_refused_or_moved_aside() {
     assert!(err.is_usage());
     let msg = err.to_string();
     assert!(
-        msg.contains("--force-new") && msg.contains("--out") && msg.contains(&a.fingerprint()),
+        msg.contains("force_new")
+            && msg.contains("output directory")
+            && msg.contains(&a.fingerprint()),
         "{msg}"
     );
     assert_eq!(

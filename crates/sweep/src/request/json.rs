@@ -1,6 +1,6 @@
-//! The JSON objects `peel stability --json` and `peel lyapunov --json` print, which the
-//! Python package's `peel.stability` and `peel.lyapunov` return: one definition of their
-//! keys for both front ends.
+//! The JSON objects of a fixed point's stability and of a Lyapunov spectrum, as the front
+//! ends print and return them (`peel stability --json`, `peel lyapunov --json`, Python's
+//! `peel.stability` and `peel.lyapunov`): one definition of their keys for both.
 
 use peel_lyapunov::Spectrum;
 use peel_model::Stability;
@@ -24,7 +24,7 @@ pub fn lyapunov(sp: &Spectrum, wall_s: f64) -> Value {
         "kaplan_yorke": sp.kaplan_yorke, "flow_tangent_defect": sp.flow_defect,
         "t_measured": sp.t_measured, "stats": sp.stats, "wall_s": wall_s,
     });
-    // Only with --last-from-trace: the index of the exponent taken from the trace of J.
+    // Only when the last exponent was taken from the trace: its index of the exponent taken from the trace of J.
     if let Some(i) = sp.from_trace {
         v["from_trace"] = json!(i);
     }
