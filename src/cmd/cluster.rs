@@ -8,9 +8,10 @@ use anyhow::{Context, Result};
 use peel_figures::diagram;
 use peel_sweep::shard::{self, MAX_SHARDS};
 use peel_sweep::store::{self, POINTS_FILE, SUMMARY_FILE, SWEEP_FILE};
-use peel_sweep::{SweepDefinition, SweepError};
+use peel_sweep::{MergeReport, Shard, SweepDefinition, SweepError};
 
 use super::fake::Fake;
+use super::slurm_script::Scripts;
 use super::submit::{refine_submit_text, submit, submit_script_text};
 use crate::cli::{MergeArgs, SlurmArgs};
 use crate::report::{fig_err, fmt_duration, point_label, sweep_err, usage, LabelStyle};
@@ -31,6 +32,43 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
         report.fingerprint,
         dir.display()
     );
+    print_sources(&report);
+    if !report.conflicts.is_empty() {
+        print_conflicts(&report);
+        return Ok(ExitCode::from(1));
+    }
+    let summary = report
+        .summary
+        .as_ref()
+        .expect("a merge without conflicts writes a summary");
+    let files = diagram::draw_dir(&dir).map_err(fig_err)?;
+    eprintln!(
+        "peel merge: {} of {} points in {}; wrote {}, {}, {}, {}, {}",
+        summary.points,
+        report.total,
+        fmt_duration(summary.wall_s_run),
+        dir.join(POINTS_FILE).display(),
+        dir.join(SUMMARY_FILE).display(),
+        files.svg.display(),
+        files.png.display(),
+        super::sweep::html_path(&files)
+    );
+    if !report.missing.is_empty() {
+        print_missing(&report, &dir);
+    }
+    if let Some(r) = &report.refine {
+        eprintln!("peel merge: {}", super::sweep::refine_note(r, None));
+    }
+    print!("{}", summary.table());
+    Ok(if report.missing.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// Each file merged, the partitions and the duplicates.
+fn print_sources(report: &MergeReport) {
     for s in &report.sources {
         eprintln!(
             "peel merge: {}{}: {}{}",
@@ -57,117 +95,100 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
             points(report.duplicates)
         );
     }
-    if !report.conflicts.is_empty() {
-        for c in &report.conflicts {
-            eprintln!(
-                "peel merge: CONFLICT {}: different results in {} and {}",
-                point_label(c.inertia, c.mass, c.velocity, LabelStyle::Exact),
-                c.first.display(),
-                c.second.display()
-            );
-        }
+}
+
+/// The points whose results differ between files, for which nothing was written.
+fn print_conflicts(report: &MergeReport) {
+    for c in &report.conflicts {
         eprintln!(
-            "peel merge: {} with conflicting results; nothing written (remove the wrong \
-             shard file and merge again)",
-            points(report.conflicts.len())
+            "peel merge: CONFLICT {}: different results in {} and {}",
+            point_label(c.inertia, c.mass, c.velocity, LabelStyle::Exact),
+            c.first.display(),
+            c.second.display()
         );
-        return Ok(ExitCode::from(1));
     }
-    let summary = report
-        .summary
-        .as_ref()
-        .expect("a merge without conflicts writes a summary");
-    let files = diagram::draw_dir(&dir).map_err(fig_err)?;
     eprintln!(
-        "peel merge: {} of {} points in {}; wrote {}, {}, {}, {}, {}",
-        summary.points,
-        report.total,
-        fmt_duration(summary.wall_s_run),
-        dir.join(POINTS_FILE).display(),
-        dir.join(SUMMARY_FILE).display(),
-        files.svg.display(),
-        files.png.display(),
-        super::sweep::html_path(&files)
+        "peel merge: {} with conflicting results; nothing written (remove the wrong \
+         shard file and merge again)",
+        points(report.conflicts.len())
     );
-    if !report.missing.is_empty() {
+}
+
+/// The points no file has, the shards not started, and what to rerun.
+fn print_missing(report: &MergeReport, dir: &Path) {
+    eprintln!(
+        "peel merge: MISSING {} of {} points:",
+        report.missing.len(),
+        report.total
+    );
+    for m in &report.missing {
+        let at = match (m.shard, m.level) {
+            (Some(s), Some(k)) => format!(" (shard {s}, level {k})"),
+            (Some(s), None) => format!(" (shard {s})"),
+            (None, Some(k)) => format!(" (level {k})"),
+            (None, None) => String::new(),
+        };
         eprintln!(
-            "peel merge: MISSING {} of {} points:",
-            report.missing.len(),
-            report.total
+            "peel merge:   {}{at}",
+            point_label(m.inertia, m.mass, m.velocity, LabelStyle::Exact),
         );
-        for m in &report.missing {
-            let at = match (m.shard, m.level) {
-                (Some(s), Some(k)) => format!(" (shard {s}, level {k})"),
-                (Some(s), None) => format!(" (shard {s})"),
-                (None, Some(k)) => format!(" (level {k})"),
-                (None, None) => String::new(),
-            };
-            eprintln!(
-                "peel merge:   {}{at}",
-                point_label(m.inertia, m.mass, m.velocity, LabelStyle::Exact),
-            );
-        }
-        for s in &report.absent_shards {
-            eprintln!(
-                "peel merge: shard {s} has not started (no {} in {})",
-                s.points_file(),
-                dir.display()
-            );
-        }
-        let rerun = report.shards_to_rerun();
-        let level = report.missing.iter().find_map(|m| m.level);
-        if let (false, Some(k)) = (rerun.is_empty(), level) {
-            let script = dir.join(SLURM_DIR).join("submit.sh");
-            eprintln!(
-                "peel merge: level {k} is incomplete: rerun its shards {} (`peel sweep FILE \
-                 --shard I/N --level {k} --out {}`), then the later levels{}, and merge again",
-                rerun
-                    .iter()
-                    .map(|s| s.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                dir.display(),
-                if script.exists() {
-                    format!(" (or all of it: `bash {} {k}`)", script.display())
-                } else {
-                    String::new()
-                }
-            );
-        } else if !rerun.is_empty() {
-            let list: Vec<String> = rerun.iter().map(|s| s.to_string()).collect();
-            let script = dir.join(SLURM_DIR).join("sweep.sbatch");
-            let ids: Vec<String> = rerun.iter().map(|s| s.index.to_string()).collect();
-            let one = match rerun.as_slice() {
-                [s] => s.to_string(),
-                _ => "I/N".to_string(),
-            };
-            eprintln!(
-                "peel merge: rerun shard{} {} (`peel sweep FILE --shard {one} --out {}`{}), \
-                 then merge again",
-                if rerun.len() > 1 { "s" } else { "" },
-                list.join(", "),
-                dir.display(),
-                if script.exists() {
-                    format!(
-                        ", or `sbatch --array={} {}`",
-                        ids.join(","),
-                        script.display()
-                    )
-                } else {
-                    String::new()
-                }
-            );
-        }
     }
-    if let Some(r) = &report.refine {
-        eprintln!("peel merge: {}", super::sweep::refine_note(r, None));
+    for s in &report.absent_shards {
+        eprintln!(
+            "peel merge: shard {s} has not started (no {} in {})",
+            s.points_file(),
+            dir.display()
+        );
     }
-    print!("{}", summary.table());
-    Ok(if report.missing.is_empty() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    let rerun = report.shards_to_rerun();
+    let level = report.missing.iter().find_map(|m| m.level);
+    if let (false, Some(k)) = (rerun.is_empty(), level) {
+        let script = dir.join(SLURM_DIR).join("submit.sh");
+        eprintln!(
+            "peel merge: level {k} is incomplete: rerun its shards {} (`peel sweep FILE \
+             --shard I/N --level {k} --out {}`), then the later levels{}, and merge again",
+            rerun
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            dir.display(),
+            if script.exists() {
+                format!(" (or all of it: `bash {} {k}`)", script.display())
+            } else {
+                String::new()
+            }
+        );
+    } else if !rerun.is_empty() {
+        print_rerun(&rerun, dir);
+    }
+}
+
+/// How to rerun the shards of a grid that left points missing.
+fn print_rerun(rerun: &[Shard], dir: &Path) {
+    let list: Vec<String> = rerun.iter().map(|s| s.to_string()).collect();
+    let script = dir.join(SLURM_DIR).join("sweep.sbatch");
+    let ids: Vec<String> = rerun.iter().map(|s| s.index.to_string()).collect();
+    let one = match rerun {
+        [s] => s.to_string(),
+        _ => "I/N".to_string(),
+    };
+    eprintln!(
+        "peel merge: rerun shard{} {} (`peel sweep FILE --shard {one} --out {}`{}), \
+         then merge again",
+        if rerun.len() > 1 { "s" } else { "" },
+        list.join(", "),
+        dir.display(),
+        if script.exists() {
+            format!(
+                ", or `sbatch --array={} {}`",
+                ids.join(","),
+                script.display()
+            )
+        } else {
+            String::new()
+        }
+    );
 }
 
 /// `"1 point"`, `"2 points"`.
@@ -224,7 +245,8 @@ fn path_str(what: &str, p: &Path) -> Result<String> {
 }
 
 /// The `#SBATCH` lines every job of the array shares.
-fn common_options(a: &SlurmArgs, out: &mut String) {
+fn common_options(a: &SlurmArgs) -> String {
+    let mut out = String::new();
     if let Some(p) = &a.partition {
         let _ = writeln!(out, "#SBATCH --partition={p}");
     }
@@ -237,10 +259,50 @@ fn common_options(a: &SlurmArgs, out: &mut String) {
     for o in &a.sbatch_option {
         let _ = writeln!(out, "#SBATCH {o}");
     }
+    out
 }
 
 pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
     let def = SweepDefinition::from_file(&a.file).map_err(sweep_err)?;
+    check_slurm_args(&a, &def)?;
+    let paths = Paths::resolve(&a, &def)?;
+    refuse_other_runs(&paths.out_dir, &def, a.tasks)?;
+    let files = write_scripts(&a, &def, &paths)?;
+    let n = a.tasks;
+    let sizes = shard::shard_sizes(&def, n);
+    let total_cost: f64 = sizes.values().map(|v| v.1).sum();
+    let max_cost = sizes.values().map(|v| v.1).fold(0.0, f64::max);
+    let counts: Vec<usize> = sizes.values().map(|v| v.0).collect();
+    eprintln!(
+        "peel slurm: {} ({} points) in {n} tasks of {}..{} points (largest expected cost {:.0}% \
+         of the total, ideal {:.0}%), logs in {}",
+        def.name,
+        def.len(),
+        counts.iter().min().unwrap_or(&0),
+        counts.iter().max().unwrap_or(&0),
+        100.0 * max_cost / total_cost.max(f64::MIN_POSITIVE),
+        100.0 / n as f64,
+        paths.logs
+    );
+    println!("sweep script: {}", files.sweep.display());
+    println!("merge script: {}", files.merge.display());
+    println!("submit script: {}", files.submit.display());
+    if !a.submit {
+        eprintln!(
+            "peel slurm: submit with `bash {}` (or rerun with --submit)",
+            files.submit.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let sweep_s = files.sweep.to_string_lossy().into_owned();
+    let merge_s = files.merge.to_string_lossy().into_owned();
+    let levels = def.refine.as_ref().map(|r| r.levels);
+    submit(levels, n - 1, &sweep_s, &merge_s)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The flags every task would refuse, refused before any script is written.
+fn check_slurm_args(a: &SlurmArgs, def: &SweepDefinition) -> Result<()> {
     let n = a.tasks;
     if n == 0 || n > MAX_SHARDS {
         return Err(usage(format!(
@@ -274,184 +336,127 @@ pub fn slurm(a: SlurmArgs) -> Result<ExitCode> {
             )));
         }
     }
-    let def_path = std::fs::canonicalize(&a.file)
-        .with_context(|| format!("cannot resolve {}", a.file.display()))?;
-    let def_s = path_str("the definition", &def_path)?;
-    let out_dir = absolute(&a.out.clone().unwrap_or_else(|| def.default_output()))?;
-    let out_s = path_str("the output directory", &out_dir)?;
-    let cwd = std::env::current_dir().context("cannot read the working directory")?;
-    let cwd_s = path_str("the working directory", &cwd)?;
-    let exe = std::env::current_exe()
-        .and_then(std::fs::canonicalize)
-        .context("cannot find the peel binary")?;
-    let exe_s = exe
-        .to_str()
-        .ok_or_else(|| usage(format!("{}: not valid UTF-8", exe.display())))?
-        .to_string();
-    let job_name = a
-        .job_name
-        .clone()
-        .unwrap_or_else(|| format!("peel-{}", def.name));
+    Ok(())
+}
 
-    // Refuse now what every task would refuse: another sweep, another partition.
+/// The absolute paths the scripts name, checked for `#SBATCH` lines.
+struct Paths {
+    def_s: String,
+    out_dir: PathBuf,
+    out_s: String,
+    cwd_s: String,
+    exe_s: String,
+    /// The directory of the job logs, `<out>/slurm`.
+    logs: String,
+}
+
+impl Paths {
+    fn resolve(a: &SlurmArgs, def: &SweepDefinition) -> Result<Paths> {
+        let def_path = std::fs::canonicalize(&a.file)
+            .with_context(|| format!("cannot resolve {}", a.file.display()))?;
+        let def_s = path_str("the definition", &def_path)?;
+        let out_dir = absolute(&a.out.clone().unwrap_or_else(|| def.default_output()))?;
+        let out_s = path_str("the output directory", &out_dir)?;
+        let cwd = std::env::current_dir().context("cannot read the working directory")?;
+        let cwd_s = path_str("the working directory", &cwd)?;
+        let exe = std::env::current_exe()
+            .and_then(std::fs::canonicalize)
+            .context("cannot find the peel binary")?;
+        let exe_s = exe
+            .to_str()
+            .ok_or_else(|| usage(format!("{}: not valid UTF-8", exe.display())))?
+            .to_string();
+        let logs = format!("{out_s}/{SLURM_DIR}");
+        Ok(Paths {
+            def_s,
+            out_dir,
+            out_s,
+            cwd_s,
+            exe_s,
+            logs,
+        })
+    }
+}
+
+/// Refuses now what every task would refuse: another sweep, another partition.
+fn refuse_other_runs(out_dir: &Path, def: &SweepDefinition, n: usize) -> Result<()> {
     if out_dir.join(SWEEP_FILE).exists() {
-        let sf = store::read_sweep_file(&out_dir).map_err(sweep_err)?;
+        let sf = store::read_sweep_file(out_dir).map_err(sweep_err)?;
         if sf.fingerprint != def.fingerprint() {
             return Err(sweep_err(SweepError::Changed {
-                dir: out_dir,
+                dir: out_dir.to_path_buf(),
                 found: sf.fingerprint,
                 expected: def.fingerprint(),
             }));
         }
     }
-    let counts = shard::existing_shard_counts(&out_dir, &def).map_err(sweep_err)?;
+    let counts = shard::existing_shard_counts(out_dir, def).map_err(sweep_err)?;
     if let Some(other) = counts.iter().find(|&&c| c != n) {
         return Err(usage(format!(
             "{} holds shards of a {other}-way partition: use --tasks {other}, or another --out",
             out_dir.display()
         )));
     }
+    Ok(())
+}
 
-    let slurm_dir = out_dir.join(SLURM_DIR);
+/// The three scripts of a run, in `<out>/slurm`.
+struct ScriptFiles {
+    sweep: PathBuf,
+    merge: PathBuf,
+    submit: PathBuf,
+}
+
+fn write_scripts(a: &SlurmArgs, def: &SweepDefinition, p: &Paths) -> Result<ScriptFiles> {
+    let slurm_dir = p.out_dir.join(SLURM_DIR);
     std::fs::create_dir_all(&slurm_dir)
         .with_context(|| format!("cannot create {}", slurm_dir.display()))?;
-    let logs = format!("{out_s}/{SLURM_DIR}");
-    let sweep_script = slurm_dir.join("sweep.sbatch");
-    let merge_script = slurm_dir.join("merge.sbatch");
-    let submit_script = slurm_dir.join("submit.sh");
+    let files = ScriptFiles {
+        sweep: slurm_dir.join("sweep.sbatch"),
+        merge: slurm_dir.join("merge.sbatch"),
+        submit: slurm_dir.join("submit.sh"),
+    };
     let q = |p: &Path| sh_quote(&p.to_string_lossy());
     let fake = Fake::of_flags(&a.fake)?
         .map(|f| f.flags())
         .unwrap_or_default();
-    let last = n - 1;
-    // A refined sweep runs one array per level, each after the one before has succeeded:
-    // the script takes the level as its argument.
-    let levels = def.refine.as_ref().map(|r| r.levels);
-    let level_arg = match levels {
-        Some(_) => " --level \"${1:?usage: sbatch sweep.sbatch LEVEL}\"",
-        None => "",
+    let job_name = a
+        .job_name
+        .clone()
+        .unwrap_or_else(|| format!("peel-{}", def.name));
+    let (n, levels) = (a.tasks, def.refine.as_ref().map(|r| r.levels));
+    let (sweep_q, merge_q, submit_q) = (q(&files.sweep), q(&files.merge), q(&files.submit));
+    let fingerprint = def.fingerprint();
+    let common = common_options(a);
+    let (exe_q, def_q, out_q) = (sh_quote(&p.exe_s), sh_quote(&p.def_s), sh_quote(&p.out_s));
+    let scripts = Scripts {
+        name: &def.name,
+        points: def.len(),
+        fingerprint: &fingerprint,
+        levels,
+        tasks: n,
+        cpus_per_task: a.cpus_per_task,
+        job_name: &job_name,
+        common: &common,
+        cwd: &p.cwd_s,
+        out: &p.out_s,
+        logs: &p.logs,
+        exe_q: &exe_q,
+        def_q: &def_q,
+        out_q: &out_q,
+        sweep_q: &sweep_q,
+        merge_q: &merge_q,
+        submit_q: &submit_q,
+        fake: &fake,
     };
-
-    let mut s = String::new();
-    let _ = writeln!(s, "#!/bin/bash");
-    match levels {
-        None => {
-            let _ = writeln!(
-                s,
-                "# Generated by `peel slurm` (peel {}): sweep {:?} ({} points, fingerprint {}) as an\n\
-                 # array of {n} tasks; task I runs shard I/{n} (0-based) into {out_s}.\n\
-                 # Submit the array and the merge with `bash {}`, or by hand:\n\
-                 #   jid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jid {}\n\
-                 # Rerun task I after a failure: sbatch --array=I {}; then peel merge {}",
-                env!("CARGO_PKG_VERSION"),
-                def.name,
-                def.len(),
-                def.fingerprint(),
-                q(&submit_script),
-                q(&sweep_script),
-                q(&merge_script),
-                q(&sweep_script),
-                sh_quote(&out_s),
-            );
-        }
-        Some(l) => {
-            let _ = writeln!(
-                s,
-                "# Generated by `peel slurm` (peel {}): refined sweep {:?} ({} coarse points, levels\n\
-                 # 0 to {l}, fingerprint {}), one array of {n} tasks per level: `sbatch {} K` runs\n\
-                 # level K, task I its shard I/{n} (0-based), into {out_s}. Submit every level and the\n\
-                 # merge with `bash {}` (`bash {} K` from level K on). Rerun task I of level K\n\
-                 # after a failure: sbatch --array=I {} K; then the later levels and the merge.",
-                env!("CARGO_PKG_VERSION"),
-                def.name,
-                def.len(),
-                def.fingerprint(),
-                q(&sweep_script),
-                q(&submit_script),
-                q(&submit_script),
-                q(&sweep_script),
-            );
-        }
-    }
-    let _ = writeln!(s, "#SBATCH --job-name={job_name}");
-    let _ = writeln!(s, "#SBATCH --array=0-{last}");
-    let _ = writeln!(s, "#SBATCH --ntasks=1");
-    let _ = writeln!(s, "#SBATCH --cpus-per-task={}", a.cpus_per_task);
-    if levels.is_some() {
-        let _ = writeln!(s, "#SBATCH --kill-on-invalid-dep=yes");
-    }
-    let _ = writeln!(s, "#SBATCH --chdir={cwd_s}");
-    let _ = writeln!(s, "#SBATCH --output={logs}/sweep-%A_%a.out");
-    let _ = writeln!(s, "#SBATCH --error={logs}/sweep-%A_%a.err");
-    common_options(&a, &mut s);
-    let _ = writeln!(s, "set -euo pipefail");
-    let _ = writeln!(
-        s,
-        "exec {} sweep {} --out {} --quiet --threads \"${{SLURM_CPUS_PER_TASK:-{}}}\" \
-         --shard \"${{SLURM_ARRAY_TASK_ID}}/{n}\"{level_arg}{fake}",
-        sh_quote(&exe_s),
-        sh_quote(&def_s),
-        sh_quote(&out_s),
-        a.cpus_per_task
-    );
-
-    let mut m = String::new();
-    let _ = writeln!(m, "#!/bin/bash");
-    let _ = writeln!(
-        m,
-        "# Generated by `peel slurm`: merges the {n} shards of {out_s}; submitted with\n\
-         # --dependency=afterok:<array job id> (cancelled if a task fails: rerun it, then merge)."
-    );
-    let _ = writeln!(m, "#SBATCH --job-name={job_name}-merge");
-    let _ = writeln!(m, "#SBATCH --ntasks=1");
-    let _ = writeln!(m, "#SBATCH --cpus-per-task=1");
-    let _ = writeln!(m, "#SBATCH --kill-on-invalid-dep=yes");
-    let _ = writeln!(m, "#SBATCH --chdir={cwd_s}");
-    let _ = writeln!(m, "#SBATCH --output={logs}/merge-%j.out");
-    let _ = writeln!(m, "#SBATCH --error={logs}/merge-%j.err");
-    common_options(&a, &mut m);
-    let _ = writeln!(m, "set -euo pipefail");
-    let _ = writeln!(m, "exec {} merge {}", sh_quote(&exe_s), sh_quote(&out_s));
-
     let sub = match levels {
-        None => submit_script_text(n, &q(&sweep_script), &q(&merge_script)),
-        Some(l) => refine_submit_text(n, l, &q(&sweep_script), &q(&merge_script)),
+        None => submit_script_text(n, &sweep_q, &merge_q),
+        Some(l) => refine_submit_text(n, l, &sweep_q, &merge_q),
     };
-    for (path, text) in [
-        (&sweep_script, &s),
-        (&merge_script, &m),
-        (&submit_script, &sub),
-    ] {
-        write_executable(path, text)?;
-    }
-    let sizes = shard::shard_sizes(&def, n);
-    let total_cost: f64 = sizes.values().map(|v| v.1).sum();
-    let max_cost = sizes.values().map(|v| v.1).fold(0.0, f64::max);
-    let counts: Vec<usize> = sizes.values().map(|v| v.0).collect();
-    eprintln!(
-        "peel slurm: {} ({} points) in {n} tasks of {}..{} points (largest expected cost {:.0}% \
-         of the total, ideal {:.0}%), logs in {logs}",
-        def.name,
-        def.len(),
-        counts.iter().min().unwrap_or(&0),
-        counts.iter().max().unwrap_or(&0),
-        100.0 * max_cost / total_cost.max(f64::MIN_POSITIVE),
-        100.0 / n as f64
-    );
-    println!("sweep script: {}", sweep_script.display());
-    println!("merge script: {}", merge_script.display());
-    println!("submit script: {}", submit_script.display());
-    if !a.submit {
-        eprintln!(
-            "peel slurm: submit with `bash {}` (or rerun with --submit)",
-            submit_script.display()
-        );
-        return Ok(ExitCode::SUCCESS);
-    }
-    let sweep_s = sweep_script.to_string_lossy().into_owned();
-    let merge_s = merge_script.to_string_lossy().into_owned();
-    submit(levels, last, &sweep_s, &merge_s)?;
-    Ok(ExitCode::SUCCESS)
+    write_executable(&files.sweep, &scripts.sweep())?;
+    write_executable(&files.merge, &scripts.merge())?;
+    write_executable(&files.submit, &sub)?;
+    Ok(files)
 }
 
 fn write_executable(path: &Path, text: &str) -> Result<()> {

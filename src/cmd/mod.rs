@@ -6,6 +6,7 @@ mod fake;
 mod model;
 mod plot;
 mod shell;
+mod slurm_script;
 mod submit;
 mod sweep;
 mod writer;
