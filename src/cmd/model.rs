@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use peel_lyapunov::{floquet, spectrum};
+use peel_lyapunov::{floquet, spectrum, Floquet, Spectrum};
 use peel_model::TapeModel;
 use peel_solver::events::Direction;
 use peel_solver::{Rodas, StepOutcome};
@@ -164,68 +164,74 @@ pub fn lyapunov(a: LyapunovArgs) -> Result<ExitCode> {
     if a.json {
         println!("{}", peel_sweep::request::json::lyapunov(&sp, wall));
     } else {
-        println!(
-            "Lyapunov exponents (1/s), measured over {:.1} s:",
-            sp.t_measured
-        );
-        for (j, (l, e)) in sp.exponents.iter().zip(&sp.stderr).enumerate() {
-            if sp.zero_index == Some(j) {
-                println!(
-                    "  lambda{} = 0 (exact: the flow direction, first tangent column)",
-                    j + 1
-                );
-            } else if sp.from_trace == Some(j) {
-                println!(
-                    "  lambda{} = {:+.5e} ± {:.1e} (from the trace: <trace J> minus the others)",
-                    j + 1,
-                    l,
-                    e
-                );
-            } else {
-                println!("  lambda{} = {:+.5e} ± {:.1e}", j + 1, l, e);
-            }
-        }
-        if let Some(d) = sp.flow_defect {
-            println!(
-                "flow-direction defect: {:+.2e} 1/s (largest relative error per step {:.1e}){}",
-                d.rate,
-                d.max_relative,
-                if d.rate.abs() > 1e-3 {
-                    "; above 1e-3 1/s: tighten --tangent-tol before trusting small exponents"
-                } else {
-                    ""
-                }
-            );
-            if d.flow_norm_rate < -0.01 {
-                println!(
-                    "|f| falls at {:.3} 1/s: the orbit may be falling into an equilibrium, where \
-                     the exact zero is wrong (use --measured-zero)",
-                    d.flow_norm_rate
-                );
-            }
-        }
-        let sum: f64 = sp.exponents.iter().sum();
-        match sp.liouville_mismatch {
-            Some(m) => println!(
-                "Liouville: sum = {sum:.6e}, <trace J> = {:.6e}, mismatch {m:.1e}",
-                sp.trace_mean
-            ),
-            None => println!(
-                "<trace J> = {:.6e} (sum of the k = {} computed exponents: {sum:.6e})",
-                sp.trace_mean, a.k
-            ),
-        }
-        println!("Kaplan-Yorke dimension: {:.4}", sp.kaplan_yorke);
-        println!(
-            "cost: {} steps ({} rejected, {} shortened by the growth cap), {:.2} s wall, {:.0} ns/step",
-            sp.stats.n_steps,
-            sp.stats.n_rejected,
-            sp.stats.n_growth_capped,
-            wall,
-            wall * 1e9 / sp.stats.n_steps.max(1) as f64
-        );
+        print_spectrum(&sp, a.k, wall);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The spectrum as text: each exponent, the flow-direction defect, Liouville's check, the
+/// Kaplan-Yorke dimension and the cost.
+fn print_spectrum(sp: &Spectrum, k: usize, wall: f64) {
+    println!(
+        "Lyapunov exponents (1/s), measured over {:.1} s:",
+        sp.t_measured
+    );
+    for (j, (l, e)) in sp.exponents.iter().zip(&sp.stderr).enumerate() {
+        if sp.zero_index == Some(j) {
+            println!(
+                "  lambda{} = 0 (exact: the flow direction, first tangent column)",
+                j + 1
+            );
+        } else if sp.from_trace == Some(j) {
+            println!(
+                "  lambda{} = {:+.5e} ± {:.1e} (from the trace: <trace J> minus the others)",
+                j + 1,
+                l,
+                e
+            );
+        } else {
+            println!("  lambda{} = {:+.5e} ± {:.1e}", j + 1, l, e);
+        }
+    }
+    if let Some(d) = sp.flow_defect {
+        println!(
+            "flow-direction defect: {:+.2e} 1/s (largest relative error per step {:.1e}){}",
+            d.rate,
+            d.max_relative,
+            if d.rate.abs() > 1e-3 {
+                "; above 1e-3 1/s: tighten --tangent-tol before trusting small exponents"
+            } else {
+                ""
+            }
+        );
+        if d.flow_norm_rate < -0.01 {
+            println!(
+                "|f| falls at {:.3} 1/s: the orbit may be falling into an equilibrium, where \
+                 the exact zero is wrong (use --measured-zero)",
+                d.flow_norm_rate
+            );
+        }
+    }
+    let sum: f64 = sp.exponents.iter().sum();
+    match sp.liouville_mismatch {
+        Some(m) => println!(
+            "Liouville: sum = {sum:.6e}, <trace J> = {:.6e}, mismatch {m:.1e}",
+            sp.trace_mean
+        ),
+        None => println!(
+            "<trace J> = {:.6e} (sum of the k = {} computed exponents: {sum:.6e})",
+            sp.trace_mean, k
+        ),
+    }
+    println!("Kaplan-Yorke dimension: {:.4}", sp.kaplan_yorke);
+    println!(
+        "cost: {} steps ({} rejected, {} shortened by the growth cap), {:.2} s wall, {:.0} ns/step",
+        sp.stats.n_steps,
+        sp.stats.n_rejected,
+        sp.stats.n_growth_capped,
+        wall,
+        wall * 1e9 / sp.stats.n_steps.max(1) as f64
+    );
 }
 
 pub fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
@@ -253,18 +259,7 @@ pub fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
     )?;
     let wall = start.elapsed().as_secs_f64();
     if a.json {
-        println!(
-            "{}",
-            json!({
-                "period": fl.period,
-                "multipliers": fl.multipliers.iter().map(|(re, im)| json!({"re": re, "im": im})).collect::<Vec<_>>(),
-                "exponents": fl.exponents, "resolved": fl.resolved, "trivial": fl.trivial,
-                "floquet_error": fl.floquet_error, "trivial_alignment": fl.trivial_alignment,
-                "flow_mismatch": fl.flow_mismatch, "resolution": fl.resolution,
-                "liouville": fl.liouville, "stable_cycle": fl.is_stable_cycle(),
-                "closure": fl.closure, "stats": fl.stats, "wall_s": wall,
-            })
-        );
+        println!("{}", floquet_json(&fl, wall));
     } else {
         println!(
             "period T = {:.9} s (orbit closes to {:.1e})",
@@ -309,4 +304,17 @@ pub fn floquet_cmd(a: FloquetArgs) -> Result<ExitCode> {
         println!("{:.2} s wall", wall);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `peel floquet --json`.
+fn floquet_json(fl: &Floquet, wall: f64) -> serde_json::Value {
+    json!({
+        "period": fl.period,
+        "multipliers": fl.multipliers.iter().map(|(re, im)| json!({"re": re, "im": im})).collect::<Vec<_>>(),
+        "exponents": fl.exponents, "resolved": fl.resolved, "trivial": fl.trivial,
+        "floquet_error": fl.floquet_error, "trivial_alignment": fl.trivial_alignment,
+        "flow_mismatch": fl.flow_mismatch, "resolution": fl.resolution,
+        "liouville": fl.liouville, "stable_cycle": fl.is_stable_cycle(),
+        "closure": fl.closure, "stats": fl.stats, "wall_s": wall,
+    })
 }
