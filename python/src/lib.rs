@@ -1,9 +1,10 @@
 //! `peel._native`: the extension module under the Python package `peel` (`peel/__init__.py`
 //! turns what it returns into numpy arrays, pandas frames and dicts).
 //!
-//! Every function takes the command line's parameters and validates them with the command
-//! line's own code (`peel::cli`), so a bad value raises `ValueError` with the message
-//! `peel` prints; a failed computation raises `RuntimeError`. Results cross as JSON text or
+//! Every function takes the command line's parameters and has them checked by the
+//! libraries, as the command line does (`peel_sweep::request`, `Params`), so a bad value
+//! raises `ValueError` with the message `peel` prints, a setting named as its flag
+//! ([`flag`]); a failed computation raises `RuntimeError`. Results cross as JSON text or
 //! as raw `f64` bytes, which keeps this layer free of any list of fields: a field the
 //! libraries add arrives in Python unchanged. Computations run off the GIL and stop on
 //! Ctrl-C ([`worker`]).
@@ -12,6 +13,8 @@ mod point;
 mod sweep;
 mod worker;
 
+use peel_sweep::request::RangeError;
+use peel_sweep::SweepError;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -29,9 +32,20 @@ fn first_line(s: &str) -> String {
     s.lines().next().unwrap_or("").to_string()
 }
 
+/// The command line's flag of a library's setting (`t_end` is `--t-end`): the keyword
+/// arguments are the flags' names, and a message names them as `peel` does.
+fn flag(name: &str) -> String {
+    format!("--{}", name.replace('_', "-"))
+}
+
+/// A setting out of range: `ValueError`, worded as `peel`'s.
+pub(crate) fn range_error(e: RangeError) -> PyErr {
+    value_error(e.message(flag))
+}
+
 /// A sweep error as the command line classes it: the user's (exit code 2) is a
 /// `ValueError`, a failure (exit code 1) a `RuntimeError`.
-pub(crate) fn sweep_error(e: peel_sweep::SweepError) -> PyErr {
+pub(crate) fn sweep_error(e: SweepError) -> PyErr {
     Failure::from(e).into_err()
 }
 
@@ -64,9 +78,15 @@ impl Failure {
     }
 }
 
-impl From<peel_sweep::SweepError> for Failure {
-    fn from(e: peel_sweep::SweepError) -> Self {
-        Failure::classed(e.is_usage(), e)
+impl From<SweepError> for Failure {
+    fn from(e: SweepError) -> Self {
+        match e {
+            // The one error that names an argument, as `peel` names its flag.
+            SweepError::ShardSpec { spec, message } => {
+                Failure::Value(format!("{} {spec}: {message}", flag("shard")))
+            }
+            e => Failure::classed(e.is_usage(), e),
+        }
     }
 }
 

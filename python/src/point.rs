@@ -6,37 +6,29 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use clap::CommandFactory;
-use peel::cli::{
-    classifier_settings, ConstArgs, Format, IntegratorArg, LyapunovArgs, PointArgs, SimulateArgs,
-    TolArgs,
-};
-use peel_lyapunov::{spectrum, LyapunovError};
+use peel_lyapunov::{spectrum, ZeroMode};
 use peel_model::dae_study::sample_run;
-use peel_model::{Params, TapeModel};
+use peel_model::{Constants, Params, TapeModel};
+use peel_sweep::request::{self, json, parse_integrator, Lyapunov, Simulate, Tolerances};
 use peel_sweep::ClassifierSettings;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
 use crate::worker::{self, Cancel, Watched};
-use crate::{json_text, runtime_error, value_error, Failure};
-
-fn point(inertia: f64, mass: f64, velocity: f64, constants: (f64, f64, f64)) -> PointArgs {
-    PointArgs {
-        inertia,
-        mass,
-        velocity,
-        constants: ConstArgs {
-            stiffness: constants.0,
-            radius: constants.1,
-            distance: constants.2,
-        },
-    }
-}
+use crate::{json_text, range_error, runtime_error, value_error, Failure};
 
 /// The validated parameters, as `peel` checks `-I -m -V` and the constants.
 fn params(i: f64, m: f64, v: f64, constants: (f64, f64, f64)) -> PyResult<Params> {
-    point(i, m, v, constants).params().map_err(value_error)
+    let (k, r, l) = constants;
+    Params::with_constants(i, m, v, Constants { k, r, l }).map_err(value_error)
+}
+
+fn tolerances(rtol: f64, atol: f64, method: &str) -> PyResult<Tolerances> {
+    Ok(Tolerances {
+        rtol,
+        atol,
+        method: method.parse().map_err(value_error)?,
+    })
 }
 
 /// The trajectory's columns `t, alpha, omega, u, v, F` as native `f64` bytes, and the run's
@@ -60,22 +52,17 @@ pub fn simulate(
     radius: f64,
     distance: f64,
 ) -> PyResult<(Vec<Py<PyBytes>>, String)> {
-    let args = SimulateArgs {
-        point: point(inertia, mass, velocity, (stiffness, radius, distance)),
+    // The method's name first: the command line's parser refuses it before any check.
+    let tol = tolerances(rtol, atol, method)?;
+    let params = params(inertia, mass, velocity, (stiffness, radius, distance))?;
+    let request = Simulate {
         t_end,
         transient,
         dt,
         perturb,
-        tol: TolArgs {
-            rtol,
-            atol,
-            method: method.parse().map_err(value_error)?,
-        },
-        out: None,
-        format: Format::Csv,
-        json: false,
+        tol,
     };
-    let run = args.validated().map_err(value_error)?;
+    let run = request.validated(params).map_err(range_error)?;
     let model = TapeModel::new(run.params).map_err(value_error)?;
     let out = worker::run(py, None, move |cancel: Cancel, _| {
         let start = Instant::now();
@@ -136,7 +123,7 @@ pub fn stability(
     let params = params(inertia, mass, velocity, (stiffness, radius, distance))?;
     let model = TapeModel::new(params).map_err(value_error)?;
     let st = model.stability().map_err(runtime_error)?;
-    Ok(peel::json::stability(&st).to_string())
+    Ok(json::stability(&st).to_string())
 }
 
 /// `peel lyapunov --json`, with the running estimates under `history` when asked for.
@@ -169,34 +156,33 @@ pub fn lyapunov(
     radius: f64,
     distance: f64,
 ) -> PyResult<String> {
-    let args = LyapunovArgs {
-        point: point(inertia, mass, velocity, (stiffness, radius, distance)),
+    // The names first: the command line's parser refuses them before any check.
+    let tol = tolerances(rtol, atol, method)?;
+    let integrator = parse_integrator(integrator).map_err(value_error)?;
+    let params = params(inertia, mass, velocity, (stiffness, radius, distance))?;
+    let request = Lyapunov {
         t_end,
         transient,
         tangent_transient,
         k,
         tau,
         blocks,
-        tol: TolArgs {
-            rtol,
-            atol,
-            method: method.parse().map_err(value_error)?,
-        },
+        tol,
         tangent_tol,
-        no_tangent_control: !tangent_control,
-        growth_cap: growth_cap.unwrap_or(0.5),
-        no_growth_cap: growth_cap.is_none(),
-        measured_zero,
+        tangent_control,
+        growth_cap,
+        zero: if measured_zero {
+            ZeroMode::Measured
+        } else {
+            ZeroMode::Exact
+        },
         last_from_trace,
-        integrator: <IntegratorArg as clap::ValueEnum>::from_str(integrator, false)
-            .map_err(value_error)?,
+        integrator,
         perturb,
-        history: None,
         history_dt: history_dt.unwrap_or(0.0),
-        json: true,
-        quiet: true,
+        history: history_dt.is_some(),
     };
-    let run = args.validated(history_dt.is_some()).map_err(value_error)?;
+    let run = request.validated(params).map_err(range_error)?;
     let model = TapeModel::new(run.params).map_err(value_error)?;
     let out = worker::run(py, None, move |cancel: Cancel, _| {
         let start = Instant::now();
@@ -212,16 +198,8 @@ pub fn lyapunov(
             &run.settings,
             None,
         )
-        .map_err(|e| match e {
-            // What the command line reports as a usage error (exit code 2).
-            LyapunovError::InvalidSettings { .. }
-            | LyapunovError::NoFlow { .. }
-            | LyapunovError::Solver(peel_solver::SolverError::InvalidConfig { .. }) => {
-                Failure::Value(e.to_string())
-            }
-            e => Failure::Runtime(e.to_string()),
-        })?;
-        let mut v = peel::json::lyapunov(&sp, start.elapsed().as_secs_f64());
+        .map_err(|e| Failure::classed(e.is_usage(), e))?;
+        let mut v = json::lyapunov(&sp, start.elapsed().as_secs_f64());
         v["history"] = serde_json::to_value(&sp.history).expect("serialisable");
         Ok(v.to_string())
     })?;
@@ -249,7 +227,11 @@ pub fn classify(
     let params = params(inertia, mass, velocity, (stiffness, radius, distance))?;
     let settings = match settings_json {
         Some(text) => ClassifierSettings::from_json_str(&text, &origin).map_err(value_error)?,
-        None => classifier_settings(settings_file.as_deref()).map_err(value_error)?,
+        // Every error in a settings file is the user's, as for `peel classify --settings`.
+        None => match settings_file {
+            Some(f) => ClassifierSettings::from_file(f).map_err(value_error)?,
+            None => ClassifierSettings::default(),
+        },
     };
     worker::run(py, None, move |_, _| {
         let start = Instant::now();
@@ -262,24 +244,11 @@ pub fn classify(
     .and_then(|r| json_text(&r))
 }
 
-/// The defaults of `peel COMMAND`'s flags, by argument name (`t_end`), as the command line
-/// prints them: what the Python wrapper's defaults are tested against.
+/// The defaults of `peel COMMAND`'s flags, by argument name (`t_end`): the libraries' table,
+/// which the command line's flags are tested against, and the Python wrapper's defaults here.
 #[pyfunction]
 pub fn cli_defaults(command: &str) -> PyResult<BTreeMap<String, String>> {
-    let cli = peel::cli::Cli::command();
-    let sub = cli
-        .find_subcommand(command)
+    let table = request::defaults(command)
         .ok_or_else(|| value_error(format!("no command {command:?}")))?;
-    Ok(sub
-        .get_arguments()
-        .filter(|a| !a.get_default_values().is_empty())
-        .map(|a| {
-            let v: Vec<String> = a
-                .get_default_values()
-                .iter()
-                .map(|v| v.to_string_lossy().into_owned())
-                .collect();
-            (a.get_id().to_string(), v.join(","))
-        })
-        .collect())
+    Ok(table.into_iter().map(|(k, v)| (k.to_string(), v)).collect())
 }

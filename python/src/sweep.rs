@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use peel::cli::{FakeArgs, SweepArgs};
+use peel_sweep::request;
 use peel_sweep::runner::{run_until, RunOptions};
 use peel_sweep::store::{read_points, POINTS_FILE, SWEEP_FILE};
 use peel_sweep::table::{columns, Values};
@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyList};
 
 use crate::worker::{self, Cancel, Reporter};
-use crate::{sweep_error, value_error, Failure};
+use crate::{range_error, sweep_error, value_error, Failure};
 
 /// Runs a sweep definition (a file, or JSON text named `origin`) as `peel sweep` does:
 /// resumable `points.jsonl`, then the sorted file, `points.parquet`, `summary.json` and the
@@ -38,22 +38,11 @@ pub fn sweep(
         (None, None) => return Err(value_error("no sweep definition given")),
     }
     .map_err(sweep_error)?;
-    let args = SweepArgs {
-        file: definition_file,
-        threads,
-        quiet: true,
-        out,
-        force_new,
-        shard,
-        level: None,
-        fake: FakeArgs {
-            fake_classify_ms: None,
-            fake_circle: None,
-        },
-    };
-    let threads = peel::cli::threads(args.threads).map_err(value_error)?;
-    let shard = args.shard().map_err(value_error)?.map(|(s, _)| s);
-    let out_dir = args.out.clone().unwrap_or_else(|| def.default_output());
+    let threads = request::threads(threads).map_err(range_error)?;
+    let shard = request::shard(shard.as_deref(), |k| std::env::var(k).ok())
+        .map_err(sweep_error)?
+        .map(|(s, _)| s);
+    let out_dir = out.unwrap_or_else(|| def.default_output());
     let mut opts = RunOptions::new(&out_dir);
     opts.threads = threads;
     opts.force_new = force_new;
