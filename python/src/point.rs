@@ -248,7 +248,7 @@ pub fn classify(
 /// which the command line's flags are tested against, and the Python wrapper's defaults here.
 #[pyfunction]
 pub fn cli_defaults(command: &str) -> PyResult<BTreeMap<String, String>> {
-    let table = request::defaults(command)
-        .ok_or_else(|| value_error(format!("no command {command:?}")))?;
+    let table =
+        request::defaults(command).ok_or_else(|| value_error(format!("no command {command:?}")))?;
     Ok(table.into_iter().map(|(k, v)| (k.to_string(), v)).collect())
 }
