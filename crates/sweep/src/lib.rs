@@ -24,6 +24,8 @@
 //!   [`TapeClassifier`] by default, the synthetic ones of [`testing`] for the machinery;
 //!   [`classify_list`] a list of points without a results directory. [`PointKey`] is a
 //!   point's identity in every file.
+//! - [`request`]: what the front ends ask for, checked: the tolerances, a trajectory or a
+//!   Lyapunov spectrum of one point, a sweep's threads and shard ([`request::RangeError`]).
 //! - Around the results: [`table`] (typed columns), [`parquet`] (`points.parquet`),
 //!   [`schema`] (the JSON Schemas of every file).
 //! - [`bifurcation`]: orbit diagrams along one parameter, [`bifurcation::BifurcationDef`] →
@@ -75,6 +77,7 @@ pub mod merge;
 pub mod parquet;
 pub mod record;
 pub mod refine;
+pub mod request;
 pub mod runner;
 pub mod schema;
 pub mod shard;
