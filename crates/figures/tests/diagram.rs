@@ -6,10 +6,9 @@ use std::path::{Path, PathBuf};
 use peel_figures::diagram;
 use peel_model::Params;
 use peel_sweep::store::POINTS_FILE;
-use peel_sweep::testing::ignoring_seed;
-use peel_sweep::{
-    Class, ClassifierSettings, PointResult, Progress, RunOptions, Runner, SweepDefinition,
-};
+use peel_sweep::testing::{ignoring_seed, Mosaic};
+use peel_sweep::Classifier;
+use peel_sweep::{ClassifierSettings, PointResult, Progress, RunOptions, Runner, SweepDefinition};
 
 fn tmp(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
@@ -21,30 +20,9 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 /// A deterministic result of each of six classes, spread over the plane.
+/// Six classes in stripes of the plane.
 fn fake(p: &Params) -> PointResult {
-    let k = ((p.inertia.log10() * 7.0 + p.mass.log10() * 3.0 + p.velocity)
-        .abs()
-        .round() as usize)
-        % 6;
-    PointResult {
-        class: [
-            Class::FixedPoint,
-            Class::Periodic,
-            Class::LongPeriodic,
-            Class::QuasiPeriodic,
-            Class::MarginallyChaotic,
-            Class::Chaotic,
-        ][k],
-        exponents: vec![0.0],
-        stderr: vec![0.0],
-        period: None,
-        section_points: None,
-        t_transient: 1.0,
-        t_measured: 1.0,
-        liouville_mismatch: None,
-        error: None,
-        ..PointResult::empty(p, &ClassifierSettings::default())
-    }
+    Mosaic.classify(p, &ClassifierSettings::default(), None)
 }
 
 #[test]

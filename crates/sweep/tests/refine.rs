@@ -11,7 +11,8 @@ use peel_model::Params;
 use peel_sweep::refine::{same_region, Known, Plan, Stop};
 use peel_sweep::runner::failed_record;
 use peel_sweep::store::{read_points, read_sweep_file, POINTS_FILE};
-use peel_sweep::testing::ignoring_seed;
+use peel_sweep::testing::{ignoring_seed, Circle};
+use peel_sweep::Classifier;
 use peel_sweep::{
     Attractor, Class, ClassifierSettings, ClassifyError, PointResult, Progress, RunOptions, Runner,
     SweepDefinition, SweepSummary,
@@ -69,15 +70,15 @@ fn result(p: &Params, class: Class) -> PointResult {
 
 /// The classifier of the test: a fixed point at V = 6, chaotic inside the circle at V = 1,
 /// periodic outside.
+const CIRCLE: Circle = Circle {
+    log_inertia: CENTRE.0,
+    log_mass: CENTRE.1,
+    radius: RADIUS,
+    fixed_above: 5.0,
+};
+
 fn circle(p: &Params) -> PointResult {
-    let class = if p.velocity > 5.0 {
-        Class::FixedPoint
-    } else if inside_log(p.inertia.log10(), p.mass.log10()) {
-        Class::Chaotic
-    } else {
-        Class::Periodic
-    };
-    result(p, class)
+    CIRCLE.classify(p, &ClassifierSettings::default(), None)
 }
 
 fn opts(dir: &Path, threads: usize) -> RunOptions {
