@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::bdf::MAX_ORDER;
+use crate::bdf::differences::MAX_ORDER;
 use crate::{Method, SolverError};
 
 /// A tolerance: one value for every component, or one per component.

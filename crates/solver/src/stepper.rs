@@ -3,16 +3,8 @@
 //! Rosenbrock methods ([`crate::Rodas`]) and the multistep NDF/BDF ([`crate::Bdf`]).
 
 use crate::events::StepView;
+use crate::outcome::StepOutcome;
 use crate::{Bdf, Problem, Rodas, SolverError, Stats};
-
-/// What a call to [`Stepper::step`] did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StepOutcome {
-    /// One step was accepted; the stop time is still ahead.
-    Stepped,
-    /// The accepted step ended exactly on the stop time.
-    ReachedStop,
-}
 
 /// An adaptive integrator of the state, one accepted step at a time. The time `t`, the state
 /// `y` and the last accepted step with its dense output come from [`StepView`].

@@ -1,7 +1,10 @@
 //! The NDF coefficients and the backward-difference array's change of step size
 //! (Shampine & Reichelt 1997, Sect. 2.3).
 
-use super::{MAX_ORDER, ROWS};
+/// The highest order.
+pub(crate) const MAX_ORDER: usize = 5;
+/// Rows of the difference array: `∇⁰ … ∇^{MAX_ORDER+2}`.
+pub(crate) const ROWS: usize = MAX_ORDER + 3;
 
 /// `κ` of the numerical differentiation formulas of orders 1–5 (Shampine & Reichelt 1997,
 /// Table 1: the values that keep the BDF's stability angle while cutting its error constant);

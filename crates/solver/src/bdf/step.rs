@@ -3,7 +3,7 @@
 //! are scipy's BDF's, the Newton tolerance is set in `mod.rs`).
 
 use super::differences::{change_step, push_correction};
-use super::Bdf;
+use super::integrator::Bdf;
 use crate::{Problem, SolverError};
 
 const NEWTON_MAXITER: usize = 4;

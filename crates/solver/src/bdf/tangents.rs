@@ -17,23 +17,12 @@
 //! history of `Y T` is the history of `Y` times `T`, so [`Bdf::transform_tangents`] applies
 //! `T` to every backward difference and the next step continues at full order.
 
+use super::differences::ROWS;
 use super::differences::{change_step, push_correction};
-use super::{Bdf, ROWS};
+use super::integrator::Bdf;
+use super::tangent_state::Tangents;
 use crate::linalg::mat_vec;
 use crate::{OutOfDomain, Problem, SolverError};
-
-/// The tangent columns' backward differences and the current attempt's corrections.
-pub(super) struct Tangents<const N: usize> {
-    pub k: usize,
-    /// `d[j][c] = ∇^j Y_c` at the current step (row 0 holds the columns themselves).
-    pub d: [[[f64; N]; N]; ROWS],
-    /// The corrector's `d_Y` of the attempt being judged, per column.
-    pub corr: [[f64; N]; N],
-    /// The backward differences of `f` along the computed trajectory (row 0: `f(y_n)` as the
-    /// formula implies it, see `accept_tangents`): the history of the flow direction, which
-    /// solves the variational equation, for [`Bdf::set_flow_column`].
-    pub flow: [[f64; N]; ROWS],
-}
 
 impl<P: Problem<N>, const N: usize> Bdf<'_, P, N> {
     /// Attach `cols.len()` tangent columns `Y(t) = cols` at the current state. The state's

@@ -1,5 +1,7 @@
+use super::differences::MAX_ORDER;
 use super::*;
 use crate::problems::DampedRotation;
+use crate::{BdfConfig, Common, SolverError, Stats};
 
 fn run(rtol: f64, t_end: f64) -> ([f64; 2], [f64; 2], Stats) {
     let case = DampedRotation::default();

@@ -3,7 +3,7 @@
 
 use crate::problem::{JacobianDerivative, OutOfDomain, Problem};
 
-use super::finite;
+use super::domain::finite;
 
 /// The truncated normal form of the Bautin bifurcation with the first Lyapunov coefficient
 /// positive and the second negative (Kuznetsov, *Elements of Applied Bifurcation Theory*,

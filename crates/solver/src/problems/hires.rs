@@ -2,7 +2,7 @@
 
 use crate::problem::{JacobianDerivative, OutOfDomain, Problem};
 
-use super::finite;
+use super::domain::finite;
 
 /// HIRES, "High Irradiance RESponse" of photomorphogenesis (Schäfer 1975), 8 stiff linear-plus-
 /// one-bilinear-term equations:

@@ -3,7 +3,7 @@
 use crate::linalg::mat_vec;
 use crate::problem::{JacobianDerivative, OutOfDomain, Problem};
 
-use super::finite;
+use super::domain::finite;
 
 /// The linear constant-coefficient problem `M y' = A y` for any `N × N` matrix `A` (row-major)
 /// and an optional constant mass matrix `M` (the identity by default; a singular one makes it

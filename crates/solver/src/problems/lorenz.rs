@@ -2,7 +2,7 @@
 
 use crate::problem::{JacobianDerivative, OutOfDomain, Problem};
 
-use super::finite;
+use super::domain::finite;
 
 /// The Lorenz system
 ///

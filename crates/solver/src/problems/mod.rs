@@ -27,6 +27,7 @@
 
 mod bautin;
 mod damped_rotation;
+mod domain;
 mod fast_unstable;
 mod hires;
 mod linear;
@@ -50,14 +51,3 @@ pub use lorenz::Lorenz;
 pub use robertson::Robertson;
 pub use rossler::Rossler;
 pub use van_der_pol::{VanDerPol, VanDerPolMu};
-
-use crate::problem::OutOfDomain;
-
-/// `Err(OutOfDomain)` unless every component of `v` is finite.
-fn finite<const N: usize>(v: &[f64; N]) -> Result<(), OutOfDomain> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(OutOfDomain)
-    }
-}

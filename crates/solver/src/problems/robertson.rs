@@ -2,7 +2,7 @@
 
 use crate::problem::{JacobianDerivative, OutOfDomain, Problem};
 
-use super::finite;
+use super::domain::finite;
 
 /// Robertson's chemical reaction (ROBER), a classical stiff problem:
 ///

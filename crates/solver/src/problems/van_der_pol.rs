@@ -2,7 +2,7 @@
 
 use crate::problem::{JacobianDerivative, OutOfDomain, Problem};
 
-use super::finite;
+use super::domain::finite;
 
 /// Van der Pol's equation in the scaled, singularly perturbed form (VDPOL):
 ///

@@ -1,7 +1,7 @@
 //! One attempt at a step of size `h`: the stages, the solution and the error estimate, for the
 //! configured method (generic over it, so its coefficients are constants in the loops).
 
-use super::Rodas;
+use super::integrator::Rodas;
 use crate::linalg::add_mass_times;
 use crate::tableau::{Method, Rodas4, Rodas5p, Scheme};
 use crate::Problem;

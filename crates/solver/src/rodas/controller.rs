@@ -1,7 +1,7 @@
 //! The step size: the first one, the proposal after an accepted step (Hairer's predictive
 //! controller or PI, [`Controller`]), and the cut after a rejected one.
 
-use super::Rodas;
+use super::integrator::Rodas;
 use crate::tableau::{Method, Rodas4, Rodas5p, Scheme};
 use crate::{Controller, OutOfDomain, Problem, SolverError};
 

@@ -1,7 +1,7 @@
 //! The continuous solution inside the last accepted step (the method's dense output: order 3
 //! for Rodas4, 4 for Rodas5P).
 
-use super::Rodas;
+use super::integrator::Rodas;
 use crate::tableau::Scheme;
 use crate::Problem;
 

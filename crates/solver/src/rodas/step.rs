@@ -1,7 +1,7 @@
 //! The step loop: retry an attempt with smaller steps until one is accepted, then take it.
 
 use super::attempt::Attempt;
-use super::Rodas;
+use super::integrator::Rodas;
 use crate::growth::{growth_bound, max_real_part};
 use crate::tableau::{Method, Rodas4, Rodas5p};
 use crate::{Problem, SolverError, StepOutcome};

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::problems::DampedRotation;
+use crate::{RodasConfig, SolverError, StepOutcome};
 
 /// `y' = A y` with eigenvalues −1 ± 2i in a non-normal basis, solved in closed form.
 const SPIRAL: DampedRotation = DampedRotation {
