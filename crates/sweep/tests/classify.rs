@@ -192,8 +192,11 @@ fn slow_spiral_at_the_papers_point_is_not_stationary() {
 
 /// The full run: the transient lasts past the spiral's end (≥ 250 s) and the attractor after
 /// it is a stable cycle of 34 slips per 0.2343 s (the roll's oscillation with a burst of
-/// slips), its non-trivial exponent −6.9 1/s, decided by its Newton certificate at two
-/// shooting tolerances. See results/paper/REPRODUCTION.md, claim 3.
+/// slips), its non-trivial exponent about −7 1/s, decided by its Newton certificate at two
+/// shooting tolerances. See results/paper/REPRODUCTION.md, claim 3. The exponent's band is
+/// that of the cycle as solved at rtol 1e-9 … 1e-12 (leading multiplier 0.170 … 0.186 per
+/// 0.2343 s: −7.6 … −7.2), widened by 0.6 below: the cycle's slow passage through a Hopf
+/// bifurcation makes it depend on the integrator's error (docs/long-cycle.md).
 fn long_cycle_at_the_papers_point(s: &ClassifierSettings) {
     let r = run_with(1e-2, 1e-4, 4.0, s);
     assert!(r.t_transient >= 250.0, "transient {}", r.t_transient);
@@ -205,13 +208,26 @@ fn long_cycle_at_the_papers_point(s: &ClassifierSettings) {
     assert!(p.accepted && c.confirm_crossings == 34, "{c:?}");
     assert!(c.confirm_residual <= s.shoot_tol, "{c:?}");
     let second = r.exponents[1];
-    assert!((second + 6.9).abs() < 0.3, "{:?}", r.exponents);
+    assert!((-7.8..-6.6).contains(&second), "{:?}", r.exponents);
 }
 
 #[test]
 #[ignore = "long: several minutes; run by `just test-long`"]
 fn papers_point_1e2_1e4_4_after_its_long_transient() {
     long_cycle_at_the_papers_point(&ClassifierSettings::default());
+}
+
+/// The same verdict on the NDF, whose section there scatters about the cycle (its error
+/// does not repeat with the orbit, docs/long-cycle.md): the exponents say `long_periodic`,
+/// the 0–1 test alone says chaos, and the cycle is certified from the median repeat.
+/// Measured: T = 0.2343053 s, second exponent −7.23 1/s, 191 s of wall on 2 cores.
+#[test]
+#[ignore = "long: several minutes; run by `just test-long`"]
+fn papers_point_1e2_1e4_4_on_the_ndf() {
+    long_cycle_at_the_papers_point(&ClassifierSettings {
+        integrator: peel_solver::Integrator::Ndf,
+        ..ClassifierSettings::default()
+    });
 }
 
 /// The same verdict with the trajectory at rtol 1e-10 (the cycle then shot at 1e-11 and

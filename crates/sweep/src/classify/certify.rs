@@ -14,9 +14,16 @@
 //!    leading multiplier agrees to 3e-5 across tolerances);
 //! 3. the trajectory does not recede from it: over its last two periods the median distance
 //!    of its section points to the cycle (`approach` says why not the largest) stays within
-//!    `shoot_seed_tol` and does not grow
-//!    beyond twice the older one (plus a tenth of `shoot_seed_tol`, the trajectory's own
-//!    noise at its tolerance); the leading multiplier predicts the shrink, recorded beside.
+//!    the seed tolerance and does not grow beyond twice the older one (plus a tenth of the
+//!    tolerance, the trajectory's own noise at its tolerance); the leading multiplier
+//!    predicts the shrink, recorded beside.
+//!
+//! Seeds ([`Seeding`]): near-repeats of the section in the largest distance within
+//! `shoot_seed_tol`; and, only where the exponents say `long_periodic` and the 0–1 test alone
+//! calls it chaos, repeats in the median within `shoot_scatter_tol`. The second is for a
+//! cycle with a slow passage through a Hopf bifurcation, whose exit, and so the section
+//! points after it, the integrator's error sets (docs/long-cycle.md): the NDF's section
+//! there scatters about the cycle by up to 1e-1 while Rodas4's repeats its own errors.
 //!
 //! How it could be wrong: a cycle of the computed map that the exact flow does not have
 //! (ruled out to the extent that two tolerances agree), or a cycle the trajectory passes
@@ -43,16 +50,44 @@ pub(super) struct Certified {
     pub distinct: usize,
 }
 
-/// Newton's method from the near-repeats of `section` (shortest lags first, at most
-/// `shoot_candidates` of them); the first certified cycle, if any. `t` is the trajectory's
-/// time.
+/// Where Newton's method is seeded from, and how close the trajectory must stay.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Seeding {
+    /// Near-repeats in the largest distance within `shoot_seed_tol`, shortest lags first.
+    Repeats,
+    /// Repeats in the median within `shoot_scatter_tol`, shortest lags first, seeded from the
+    /// best-closing stretch of the section: only where the exponents say `long_periodic` and
+    /// the 0–1 test alone disagrees (docs/long-cycle.md).
+    Scattered,
+}
+
+/// Newton's method from the near-repeats of `section` (at most `shoot_candidates` of them);
+/// the first certified cycle, if any. `t` is the trajectory's time.
 pub(super) fn run(
     ctx: &mut Ctx<'_>,
     section: &Section,
     t: f64,
 ) -> Result<Option<Certified>, ClassifyError> {
+    run_seeded(ctx, section, t, Seeding::Repeats)
+}
+
+pub(super) fn run_seeded(
+    ctx: &mut Ctx<'_>,
+    section: &Section,
+    t: f64,
+    seeding: Seeding,
+) -> Result<Option<Certified>, ClassifyError> {
     let s = ctx.s;
-    let candidates = section.near_repeats(s.max_long_period, s.shoot_seed_tol);
+    let (candidates, tol) = match seeding {
+        Seeding::Repeats => (
+            section.near_repeats(s.max_long_period, s.shoot_seed_tol),
+            s.shoot_seed_tol,
+        ),
+        Seeding::Scattered => (
+            section.scattered_repeats(s.max_long_period, s.shoot_scatter_tol),
+            s.shoot_scatter_tol,
+        ),
+    };
     let mut tried: Vec<usize> = vec![];
     for (lag, d) in candidates {
         if tried.len() >= s.shoot_candidates {
@@ -63,7 +98,7 @@ pub(super) fn run(
             continue;
         }
         tried.push(lag);
-        if let Some(c) = attempt(ctx, section, lag, d, t)? {
+        if let Some(c) = attempt(ctx, section, (lag, d, tol), seeding, t)? {
             return Ok(Some(c));
         }
     }
@@ -180,16 +215,20 @@ fn disagreement(
     }
 }
 
+/// One seed `(lag, seed_distance, tol)`: `tol` bounds the trajectory's median distance.
 fn attempt(
     ctx: &mut Ctx<'_>,
     section: &Section,
-    lag: usize,
-    seed_distance: f64,
+    (lag, seed_distance, tol): (usize, f64, f64),
+    seeding: Seeding,
     t: f64,
 ) -> Result<Option<Certified>, ClassifyError> {
     let s = ctx.s;
     let (sec, scale) = geometry(ctx, section);
-    let (seeds, durations) = section.last_period(lag, sec.value);
+    let (seeds, durations) = match seeding {
+        Seeding::Repeats => section.last_period(lag, sec.value),
+        Seeding::Scattered => section.closest_period(lag, sec.value),
+    };
     let first = match solve(ctx, s.shoot_rtol_factor, &seeds, &durations, &sec, &scale) {
         Ok(c) => c,
         Err(why) => {
@@ -217,8 +256,7 @@ fn attempt(
     let (dist, largest) = approach(section, &second);
     let predicted = dist[0] * second.leading_modulus();
     let last = *dist.last().unwrap_or(&f64::INFINITY);
-    let receding = last > s.shoot_seed_tol
-        || (dist.len() == 2 && last > 2.0 * dist[0] + 0.1 * s.shoot_seed_tol);
+    let receding = last > tol || (dist.len() == 2 && last > 2.0 * dist[0] + 0.1 * tol);
     let why_not = why_not.or_else(|| {
         receding.then(|| {
             let d: Vec<String> = dist.iter().map(|d| format!("{d:.1e}")).collect();

@@ -4,7 +4,7 @@
 
 use peel_model::Stability;
 
-use super::certify::{self, Certified};
+use super::certify::{self, Certified, Seeding};
 use super::ctx::Ctx;
 use super::exponents::{self, Measured, Watch};
 use super::stability;
@@ -160,6 +160,20 @@ fn measure(
     };
     ctx.ev.say(describe_look(&m, class));
     let against = contradictions(class, &indications);
+    if class == Class::LongPeriodic && against == ["the 0–1 test"] {
+        let t = reached.t + m.evidence.looks.last().map_or(0.0, |l| l.t);
+        if let Some(c) = certify::run_seeded(ctx, &m.section, t, Seeding::Scattered)? {
+            ctx.ev.say(describe_indicators(ctx, &m, &[]));
+            ctx.ev.say(
+                "The 0–1 test's K reads the section's scatter about this stable cycle, not \
+                 chaos: its points repeat in the median only (a slow passage whose exit the \
+                 integrator's error sets, docs/long-cycle.md)."
+                    .to_string(),
+            );
+            cycle(r, &c);
+            return Ok(());
+        }
+    }
     ctx.ev.say(describe_indicators(ctx, &m, &against));
     r.class = match against.is_empty() {
         false => Class::Undecided,

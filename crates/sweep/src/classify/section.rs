@@ -104,6 +104,63 @@ impl Section {
             .collect()
     }
 
+    /// Lags `p ≤ max_p` at which the section repeats in the median: the median over the last
+    /// `max_p` points of the scaled distance between points `p` apart is at most `tol` and
+    /// within ten times the best lag's; shortest first. The factor drops coarser repeats of
+    /// another kind: at (1e-2, 1e-4, 4) on the NDF consecutive slips of a burst repeat in
+    /// the median to 5e-2, the 34-crossing cycle to 2e-3 and four of its periods to 5e-4. For a cycle whose section scatters about it (one crossing in many set by
+    /// amplified integration error), where the largest distance says nothing.
+    pub fn scattered_repeats(&self, max_p: usize, tol: f64) -> Vec<(usize, f64)> {
+        let n = self.pts.len();
+        let sc = self.scales();
+        let mut out: Vec<(usize, f64)> = (1..=max_p)
+            .filter(|&p| n >= p + max_p)
+            .map(|p| {
+                let mut d: Vec<f64> = (n - max_p..n)
+                    .map(|i| {
+                        (0..3)
+                            .map(|c| (self.pts[i][c] - self.pts[i - p][c]).abs() / sc[c])
+                            .fold(0.0, f64::max)
+                    })
+                    .collect();
+                d.sort_by(f64::total_cmp);
+                (p, d[d.len() / 2])
+            })
+            .filter(|&(_, d)| d <= tol)
+            .collect();
+        let best = out.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+        out.retain(|r| r.1 <= 10.0 * best);
+        out
+    }
+
+    /// Like [`Section::last_period`], but the `p` consecutive crossings among the buffered
+    /// ones whose successor `p` on lies nearest the first (scaled, largest component): the
+    /// best-closing stretch of a trajectory that scatters about its cycle. Consecutive
+    /// crossings of one trajectory are consistent with each other to its tolerance; only the
+    /// closure carries the scatter, and Newton's method starts best where it is smallest.
+    pub fn closest_period(&self, p: usize, velocity: f64) -> (Vec<[f64; 4]>, Vec<f64>) {
+        let n = self.pts.len();
+        let sc = self.scales();
+        let closure = |i: usize| {
+            (0..3)
+                .map(|c| (self.pts[i + p][c] - self.pts[i][c]).abs() / sc[c])
+                .fold(0.0, f64::max)
+        };
+        let start = (0..n.saturating_sub(p))
+            .min_by(|&a, &b| closure(a).total_cmp(&closure(b)).then(b.cmp(&a)))
+            .unwrap_or(0);
+        let states = (start..start + p)
+            .map(|i| {
+                let [a, w, u] = self.pts[i];
+                [a, w, u, velocity]
+            })
+            .collect();
+        let durations = (start..start + p)
+            .map(|i| self.times[i + 1] - self.times[i])
+            .collect();
+        (states, durations)
+    }
+
     /// The `p` crossings before the last, as states on the section `v = velocity`, with the
     /// time from each to the next.
     pub fn last_period(&self, p: usize, velocity: f64) -> (Vec<[f64; 4]>, Vec<f64>) {
@@ -144,6 +201,28 @@ impl Section {
 mod tests {
     use super::*;
 
+    /// A 5-cycle whose first point scatters by up to 5 % (scaled) each period: no repeat in
+    /// the largest distance, lag 5 first in the median.
+    #[test]
+    fn a_cycle_that_scatters_in_one_point_repeats_in_the_median() {
+        let mut s = Section::new(100, 10);
+        for i in 0..100 {
+            let jitter = if i % 5 == 0 {
+                0.05 * ((i * 7 % 11) as f64 / 10.0)
+            } else {
+                0.0
+            };
+            let x = [1.0 + (i % 5) as f64 + jitter, 1.0, 0.2, 0.0];
+            s.push(i as f64, &x);
+        }
+        assert!(s.near_repeats(20, 1e-3).is_empty());
+        let r = s.scattered_repeats(20, 1e-3);
+        assert_eq!(
+            r.iter().map(|x| x.0).collect::<Vec<_>>(),
+            vec![5, 10, 15, 20]
+        );
+    }
+
     #[test]
     fn finds_the_smallest_period_and_the_seeds_of_a_cycle() {
         let mut s = Section::new(100, 10);
@@ -153,9 +232,14 @@ mod tests {
         }
         assert_eq!(s.period(10, 1e-9), Some(3));
         assert_eq!(s.near_repeats(10, 1e-9), vec![(3, 0.0), (6, 0.0), (9, 0.0)]);
+        assert_eq!(
+            s.scattered_repeats(10, 1e-9),
+            vec![(3, 0.0), (6, 0.0), (9, 0.0)]
+        );
         assert_eq!(s.count, 40);
         assert_eq!(s.series().len(), 10);
         assert!((s.mean_interval().unwrap() - 0.5).abs() < 1e-12);
+        assert_eq!(s.closest_period(3, 4.0), s.last_period(3, 4.0));
         let (states, durations) = s.last_period(3, 4.0);
         assert_eq!(states.len(), 3);
         assert_eq!(

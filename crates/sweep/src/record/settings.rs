@@ -103,6 +103,12 @@ pub struct ClassifierSettings {
     pub shoot_rtol_factor: f64,
     #[serde(skip_serializing_if = "unchanged::shoot_period_rel")]
     pub shoot_period_rel: f64,
+    /// The seed tolerance of a second try, made only where the exponents say `long_periodic`
+    /// and the 0–1 test alone says chaotic: a stable cycle whose section scatters about it
+    /// because a slow passage amplifies the integrator's error (docs/long-cycle.md). The
+    /// trajectory must then stay within this median distance of the certified cycle.
+    #[serde(skip_serializing_if = "unchanged::shoot_scatter_tol")]
+    pub shoot_scatter_tol: f64,
     /// Near-repeats tried, the shortest lags first.
     #[serde(skip_serializing_if = "unchanged::shoot_candidates")]
     pub shoot_candidates: usize,
@@ -219,6 +225,7 @@ impl Default for ClassifierSettings {
             shoot_tol: 1e-6,
             shoot_rtol_factor: 0.1,
             shoot_period_rel: 1e-3,
+            shoot_scatter_tol: 0.1,
             shoot_candidates: 3,
             certify_early: true,
             k: 2,
@@ -301,7 +308,7 @@ impl ClassifierSettings {
     /// A one-line description of the first field out of range, if any.
     pub fn invalid(&self) -> Option<String> {
         let pos = |x: f64| x.is_finite() && x > 0.0;
-        let checks: [(&str, bool); 21] = [
+        let checks: [(&str, bool); 22] = [
             (
                 "starts",
                 self.starts.iter().all(|&k| {
@@ -328,6 +335,10 @@ impl ClassifierSettings {
             ),
             ("alpha", self.alpha > 0.0 && self.alpha < 1.0),
             ("shoot_seed_tol", pos(self.shoot_seed_tol)),
+            (
+                "shoot_scatter_tol",
+                pos(self.shoot_scatter_tol) && self.shoot_scatter_tol >= self.shoot_seed_tol,
+            ),
             ("shoot_tol", pos(self.shoot_tol)),
             (
                 "shoot_rtol_factor",
@@ -418,6 +429,10 @@ mod unchanged {
 
     pub(super) fn shoot_period_rel(x: &f64) -> bool {
         *x == ClassifierSettings::default().shoot_period_rel
+    }
+
+    pub(super) fn shoot_scatter_tol(x: &f64) -> bool {
+        *x == ClassifierSettings::default().shoot_scatter_tol
     }
 
     pub(super) fn shoot_candidates(x: &usize) -> bool {
