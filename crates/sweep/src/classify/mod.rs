@@ -40,6 +40,8 @@ mod exponents;
 mod multistart;
 mod pipeline;
 mod point;
+#[doc(hidden)]
+pub mod probe;
 mod section;
 mod stability;
 mod starts;
