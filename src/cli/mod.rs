@@ -12,6 +12,7 @@ mod cluster;
 mod model;
 mod plot;
 mod point;
+mod report;
 mod shell;
 mod sweep;
 
@@ -26,6 +27,7 @@ pub use plot::{
     DaeArgs, ForceArgs, HistoryArgs, PaperArgs, PhaseArgs, PlotArgs, PlotCommand, SweepPlotArgs,
 };
 pub use point::{non_negative, perturb, positive, ConstArgs, PointArgs, TolArgs};
+pub use report::ReportArgs;
 pub use shell::{CompletionsArgs, ManArgs, SchemaArgs, SchemaKindArg};
 pub use sweep::{
     classifier_settings, threads, CheckArgs, ClassifyArgs, DiagramArgs, FakeArgs, SweepArgs,
@@ -68,6 +70,8 @@ pub enum Command {
     Slurm(SlurmArgs),
     /// Figures of the paper, for any point or sweep: force, phase, lyapunov-history, dae, diagram, paper.
     Plot(PlotArgs),
+    /// Rewrite the generated blocks of the docs (`<!-- report:NAME -->`) from the committed results, or with --check compare them.
+    Report(ReportArgs),
     /// Print the JSON Schema of a sweep definition, classifier settings, a points.jsonl line or summary.json.
     Schema(SchemaArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).

@@ -5,6 +5,9 @@ mod cluster;
 mod fake;
 mod model;
 mod plot;
+mod report;
+mod report_blocks;
+mod report_format;
 mod shell;
 mod slurm_script;
 mod submit;
@@ -32,6 +35,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Merge(a) => cluster::merge(a),
         Command::Slurm(a) => cluster::slurm(a),
         Command::Plot(a) => plot::run(a),
+        Command::Report(a) => report::report(a),
         Command::Schema(a) => shell::schema_cmd(a),
         Command::Completions(a) => shell::completions(a),
         Command::Man(a) => shell::man(a),
