@@ -73,6 +73,12 @@ pub const GENERATORS: &[Generator] = &[
         run: point,
     },
     Generator {
+        name: "wall",
+        args: "<dir>:<I>:<m>:<V>",
+        shape: Shape::Inline,
+        run: wall,
+    },
+    Generator {
         name: "census",
         args: "<dir>",
         shape: Shape::Inline,
@@ -296,42 +302,10 @@ fn by_level(results: &Results, args: &[&str]) -> Result<String> {
 
 /// One point's class, period, exponents with their standard errors, and point wall, in a
 /// line: `periodic, period 0.0300 s, exponents 0 (exact), -1.181 ± 0.0012 1/s; 1.31 s of
-/// point wall`. The coordinates match to three significant digits.
+/// point wall`.
 fn point(results: &Results, args: &[&str]) -> Result<String> {
     let d = results.dir(args[0])?;
-    let want: Vec<f64> = args[1..]
-        .iter()
-        .map(|a| {
-            a.parse::<f64>()
-                .map_err(|_| anyhow!("report:point:{}: `{a}` is not a number", args.join(":")))
-        })
-        .collect::<Result<_>>()?;
-    let close = |x: f64, y: f64| (x - y).abs() <= 5e-3 * y.abs();
-    let found: Vec<&PointResult> = d
-        .points
-        .iter()
-        .filter(|p| {
-            close(p.inertia, want[0]) && close(p.mass, want[1]) && close(p.velocity, want[2])
-        })
-        .collect();
-    let p = match found.as_slice() {
-        [p] => *p,
-        [] => bail!(
-            "{}: no point at (I, m, V) = ({}, {}, {})",
-            d.path.display(),
-            args[1],
-            args[2],
-            args[3]
-        ),
-        _ => bail!(
-            "{}: {} points match (I, m, V) = ({}, {}, {}); give more digits",
-            d.path.display(),
-            found.len(),
-            args[1],
-            args[2],
-            args[3]
-        ),
-    };
+    let p = find_point(&d, args)?;
     let mut parts = vec![p.class.as_str().to_string()];
     if let Some(t) = p.period {
         parts.push(format!("period {} s", sig(t, 6)));
@@ -355,6 +329,42 @@ fn point(results: &Results, args: &[&str]) -> Result<String> {
         parts.join(", "),
         secs(p.wall_s)
     ))
+}
+
+/// One point's point wall: `3 696 s`.
+fn wall(results: &Results, args: &[&str]) -> Result<String> {
+    let d = results.dir(args[0])?;
+    Ok(format!("{} s", secs(find_point(&d, args)?.wall_s)))
+}
+
+/// The point of `d` at the (I, m, V) of `args[1..4]`, each matched to three significant
+/// digits, as the docs write coordinates.
+fn find_point<'a>(d: &'a Dir, args: &[&str]) -> Result<&'a PointResult> {
+    let want: Vec<f64> = args[1..]
+        .iter()
+        .map(|a| {
+            a.parse::<f64>()
+                .map_err(|_| anyhow!("report:{}: `{a}` is not a number", args.join(":")))
+        })
+        .collect::<Result<_>>()?;
+    let close = |x: f64, y: f64| (x - y).abs() <= 5e-3 * y.abs();
+    let found: Vec<&PointResult> = d
+        .points
+        .iter()
+        .filter(|p| {
+            close(p.inertia, want[0]) && close(p.mass, want[1]) && close(p.velocity, want[2])
+        })
+        .collect();
+    let at = format!("(I, m, V) = ({}, {}, {})", args[1], args[2], args[3]);
+    match found.as_slice() {
+        [p] => Ok(p),
+        [] => bail!("{}: no point at {at}", d.path.display()),
+        _ => bail!(
+            "{}: {} points match {at}; give more digits",
+            d.path.display(),
+            found.len()
+        ),
+    }
 }
 
 /// The points and their classes in words, most points first: `64 points: 42 periodic,
