@@ -110,13 +110,7 @@ impl Generator {
         let args: Vec<&str> = block.split(':').skip(1).collect();
         let wanted = self.args.split(':').count();
         if args.len() != wanted || args.iter().any(|a| a.is_empty()) {
-            bail!(
-                "report:{block}: `{}` takes {}, as in report:{}:{}",
-                self.name,
-                self.args,
-                self.name,
-                self.args
-            );
+            bail!("report:{block}: `{}` takes {}", self.name, self.args);
         }
         (self.run)(results, &args)
     }
@@ -428,6 +422,7 @@ fn walls_text(d: &Dir) -> String {
 fn errors_text(d: &Dir) -> String {
     let mut kinds: BTreeMap<String, usize> = BTreeMap::new();
     for e in d.points.iter().filter_map(|p| p.error.as_ref()) {
+        // The kind as points.jsonl spells it, which is what a reader greps for.
         let kind = serde_json::to_value(e.kind)
             .ok()
             .and_then(|v| v.as_str().map(str::to_string))
