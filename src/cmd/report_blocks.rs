@@ -18,7 +18,7 @@ use peel_sweep::{
     store, Class, ExponentKind, PointKey, PointResult, SweepDefinition, SweepSummary,
 };
 
-use super::report_format::{coord, grouped, percent, row, secs, sig, table};
+use super::report_format::{coord, grouped, percent, row, secs, sig, table, with_error};
 use super::sweep::refine_note;
 use crate::report::{fmt_duration, sweep_message};
 
@@ -71,6 +71,12 @@ pub const GENERATORS: &[Generator] = &[
         args: "<dir>:<I>:<m>:<V>",
         shape: Shape::Inline,
         run: point,
+    },
+    Generator {
+        name: "exponent",
+        args: "<dir>:<I>:<m>:<V>:<k>",
+        shape: Shape::Inline,
+        run: exponent,
     },
     Generator {
         name: "wall",
@@ -295,8 +301,8 @@ fn by_level(results: &Results, args: &[&str]) -> Result<String> {
 }
 
 /// One point's class, period, exponents with their standard errors, and point wall, in a
-/// line: `periodic, period 0.0300 s, exponents 0 (exact), -1.181 ± 0.0012 1/s; 1.31 s of
-/// point wall`.
+/// line: `periodic, period 0.0300228 s, exponents 0 (exact), -1.181, -1.181, -165.3 1/s;
+/// 5.53 s of point wall`.
 fn point(results: &Results, args: &[&str]) -> Result<String> {
     let d = results.dir(args[0])?;
     let p = find_point(&d, args)?;
@@ -305,16 +311,8 @@ fn point(results: &Results, args: &[&str]) -> Result<String> {
         parts.push(format!("period {} s", sig(t, 6)));
     }
     if !p.exponents.is_empty() {
-        let e: Vec<String> = p
-            .exponents
-            .iter()
-            .enumerate()
-            .map(|(j, &l)| match (p.exponent_kinds.get(j), p.stderr.get(j)) {
-                (Some(ExponentKind::ExactZero), _) => "0 (exact)".to_string(),
-                (Some(ExponentKind::UpperBound), _) => format!("< {}", sig(l, 3)),
-                (_, Some(&s)) if s > 0.0 => format!("{} ± {}", sig(l, 4), sig(s, 2)),
-                _ => sig(l, 4),
-            })
+        let e: Vec<String> = (0..p.exponents.len())
+            .map(|j| exponent_text(p, j))
             .collect();
         parts.push(format!("exponents {} 1/s", e.join(", ")));
     }
@@ -323,6 +321,36 @@ fn point(results: &Results, args: &[&str]) -> Result<String> {
         parts.join(", "),
         secs(p.wall_s)
     ))
+}
+
+/// One exponent of a point, the k-th of its `exponents` from 1 (λ1 is `:1`), with its
+/// standard error: `4.44 ± 0.16`.
+fn exponent(results: &Results, args: &[&str]) -> Result<String> {
+    let d = results.dir(args[0])?;
+    let p = find_point(&d, &args[..4])?;
+    let k: usize = args[4]
+        .parse()
+        .ok()
+        .filter(|&k| k >= 1 && k <= p.exponents.len())
+        .ok_or_else(|| {
+            anyhow!(
+                "report:{}: the point has exponents 1 to {}",
+                args.join(":"),
+                p.exponents.len()
+            )
+        })?;
+    Ok(exponent_text(p, k - 1))
+}
+
+/// Exponent `j` of `p` as its kind reads: the flow's zero, a bound, a value with its error.
+fn exponent_text(p: &PointResult, j: usize) -> String {
+    let l = p.exponents[j];
+    match (p.exponent_kinds.get(j), p.stderr.get(j)) {
+        (Some(ExponentKind::ExactZero), _) => "0 (exact)".to_string(),
+        (Some(ExponentKind::UpperBound), _) => format!("< {}", sig(l, 3)),
+        (_, Some(&s)) if s > 0.0 => with_error(l, s),
+        _ => sig(l, 4),
+    }
 }
 
 /// One point's point wall: `3 696 s`.

@@ -55,6 +55,17 @@ pub fn sig(x: f64, n: usize) -> String {
     }
 }
 
+/// A value with its standard error, the error to two significant digits and the value to
+/// the same decimal place: `4.44 ± 0.16`, `0.0116 ± 0.0012`.
+pub fn with_error(v: f64, s: f64) -> String {
+    let se = sig(s, 2);
+    if se.contains('e') {
+        return format!("{} ± {se}", sig(v, 4));
+    }
+    let decimals = se.split_once('.').map_or(0, |(_, d)| d.len());
+    format!("{v:.decimals$} ± {se}")
+}
+
 /// Seconds: whole and grouped from 1000 s (`12 761`), else to three significant digits.
 pub fn secs(x: f64) -> String {
     if x.abs() >= 1000.0 {
@@ -104,6 +115,10 @@ mod tests {
         assert_eq!(sig(4.87e9, 3), "4.87e9");
         assert_eq!(sig(-235350.0, 4), "-2.354e5");
         assert_eq!(sig(0.23425504, 6), "0.234255");
+        assert_eq!(with_error(4.441122, 0.157931), "4.44 ± 0.16");
+        assert_eq!(with_error(0.0115678, 0.0012), "0.0116 ± 0.0012");
+        assert_eq!(with_error(-16.07731, 0.00113), "-16.0773 ± 0.0011");
+        assert_eq!(with_error(-220409.0, 630.0), "-220409 ± 630");
         assert_eq!(secs(12761.4), "12 761");
         assert_eq!(secs(39.66), "39.7");
         assert_eq!(grouped(1606069), "1 606 069");
