@@ -1,4 +1,4 @@
-//! GNU parallel as the scheduler-free backend (the README's recipe): the shards of the
+//! GNU parallel as the scheduler-free backend (the recipe of docs/cluster.md): the shards of the
 //! quick sweep run under `parallel`, on the local cores (`-j 2`) and on the sshlogin `:`
 //! (`-S 2/:`, this machine addressed as a host, which exercises parallel's remote path
 //! without ssh), then `peel merge`; the merged `points.jsonl` must be the single-machine

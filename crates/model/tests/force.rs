@@ -58,7 +58,7 @@ fn falling_branch_disappears_near_5_57() {
 #[test]
 fn unstable_window_is_0_579_to_4_982() {
     // The fixed point is unstable where ∂f/∂v(V, V) < 0 (the paper's Hopf condition):
-    // 0.579 < V < 4.982 to 3 figures (README: 0.5789 < V < 4.9817).
+    // 0.579 < V < 4.982 to 3 figures (docs/commands.md: 0.5789 < V < 4.9817).
     let (lo, hi) = unstable_window();
     println!("unstable window: ({lo:.12}, {hi:.12})");
     assert!((lo - 0.579).abs() < 5e-4, "lo = {lo}");

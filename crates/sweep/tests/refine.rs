@@ -178,7 +178,7 @@ fn refinement_finds_the_circle_to_the_finest_spacing() {
     let expected = brute_force();
     let found = at(1.0);
     assert_eq!(found, expected, "the points evaluated at V = 1");
-    assert_eq!(expected.len(), 647, "the count the README quotes");
+    assert_eq!(expected.len(), 647, "the count docs/sweeps.md quotes");
     assert_eq!(points.len(), expected.len() + coarse.len());
 
     // Every finest cell that the circle crosses has its four corners evaluated: the
@@ -202,7 +202,7 @@ fn refinement_finds_the_circle_to_the_finest_spacing() {
     // A circle of radius 1.35 decades crosses about 2π·1.35·16·(4/π) ≈ 173 cells of 1/16
     // decade (the perimeter over the spacing, times the mean of |cos| + |sin|).
     assert!((150..200).contains(&crossed), "{crossed}");
-    assert_eq!(crossed, 172, "the count the README quotes");
+    assert_eq!(crossed, 172, "the count docs/sweeps.md quotes");
 
     // The summary counts per level, against a full 65 × 65 grid per V.
     let r = summary.refine.expect("a refined summary");
@@ -210,7 +210,7 @@ fn refinement_finds_the_circle_to_the_finest_spacing() {
     assert_eq!(
         r.points_per_level,
         [50, 46, 80, 160, 336],
-        "as the README quotes"
+        "as docs/sweeps.md quotes"
     );
     assert_eq!(r.points_per_level.len(), LEVELS as usize + 1);
     assert_eq!(r.stop, Stop::Finest);
