@@ -30,7 +30,7 @@ pub struct ClassifierSettings {
     pub method: Method,
     /// The integrator of the transient and of the measurement with tangents (exponents,
     /// indicators, re-check): `rosenbrock` (the default, with `method`; every committed
-    /// result) or `ndf` (the variable-order NDF, `peel_solver::Bdf`, the flow column carried
+    /// result but `results/paper-fig5-ndf`) or `ndf` (the variable-order NDF, `peel_solver::Bdf`, the flow column carried
     /// with its history). The fixed point's stability run and the Floquet monodromy stay on
     /// the Rosenbrock method. One integrator from the transient on, because the window
     /// statistics are sums over the steps and must continue over the same kind of steps.
