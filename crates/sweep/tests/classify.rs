@@ -1,6 +1,9 @@
 //! The classifier on points whose class is known from the paper or from linear stability, with
 //! the evidence a verdict must carry. Release-mode speed needed: `cargo test --profile ci`.
-//! The full runs at (1e-2, 1e-4, 4) are `#[ignore]`d (`just test-long`).
+//! The two costly runs, the chaotic point's evidence (about 25 s of CPU) and the spiral at the
+//! paper's point (about 280 s), are in `slow` and `#[ignore]`d: `just test-slow` runs them, and
+//! CI runs it after the quick command (whose `peel check` still classifies the chaotic point).
+//! The full runs at (1e-2, 1e-4, 4) are `#[ignore]`d too (`just test-long`).
 
 mod common;
 
@@ -123,41 +126,6 @@ fn unresolved_floquet_exponents_are_bounds() {
     assert!(p.liouville.consistent);
 }
 
-/// Paper, Fig. 3(b),(e): (1e-2, 0.1, 1) is chaotic with λ1 ≈ 4.4 1/s (here: the reference
-/// of a run at rtol 1e-10 within 4 standard errors of the classifier's 200-s estimate, ±0.45
-/// 1/s, see `common`); the zero is exact, the 0–1 test and the spectrum agree, the tangent
-/// map's defect is at the tolerance's level and the re-check at rtol/10 gives the same class.
-#[test]
-fn paper_chaotic_point_with_its_evidence() {
-    let r = run(1e-2, 0.1, 1.0);
-    assert_eq!(r.class, Class::Chaotic, "{r:?}");
-    common::chaotic_lambda1_agrees(r.exponents[0], r.t_measured).unwrap();
-    let z = r
-        .exponent_kinds
-        .iter()
-        .position(|&k| k == ExponentKind::ExactZero)
-        .unwrap();
-    assert_eq!(r.exponents[z], 0.0);
-    let ev = &r.evidence;
-    assert!(
-        ev.zero_one.as_ref().unwrap().value.k > 0.9,
-        "{:?}",
-        ev.zero_one
-    );
-    assert!(ev.spectrum.as_ref().unwrap().value.broadband_fraction > 0.03);
-    assert!(ev.recheck.as_ref().unwrap().agrees);
-    let d = r.flow_tangent_defect.unwrap();
-    assert!(d.rate.abs() < 1e-4 && d.max_relative < 1e-4, "{d:?}");
-    let e = ev.exponents.as_ref().unwrap();
-    assert!(
-        e.z > 4.0,
-        "Bonferroni over {} looks with {} batches: z = {}",
-        e.looks_planned,
-        e.n_batches,
-        e.z
-    );
-}
-
 /// Settings out of range are a recorded failure, not a panic.
 #[test]
 fn bad_settings_fail_with_their_name() {
@@ -170,24 +138,67 @@ fn bad_settings_fail_with_their_name() {
     assert!(r.error.unwrap().message.contains("n_batches"));
 }
 
-/// The paper's named point (1e-2, 1e-4, 4), CI's shorter check: the first 150 s spiral out
-/// (the amplitude of α grows by about 6 % per 20 s window), and no five consecutive windows
-/// pass the trend test there. About 20 s of CPU.
-#[test]
-fn slow_spiral_at_the_papers_point_is_not_stationary() {
-    let s = ClassifierSettings {
-        t_transient_max: 150.0,
-        // Stop after the transient: no measurement.
-        lyap_min_s: 1.0,
-        lyap_max_s: 1.0,
-        recheck_factor: 0.0,
-        max_restarts: 0,
-        ..ClassifierSettings::default()
-    };
-    let r = run_with(1e-2, 1e-4, 4.0, &s);
-    let t = r.evidence.transient.as_ref().unwrap();
-    assert!(!t.stationary, "{t:?}");
-    assert!(t.windows >= 6, "{t:?}");
+/// The slow end-to-end runs: `#[ignore]`d, and run by `just test-slow` (the name filter
+/// `slow::`), which CI runs after the quick command.
+mod slow {
+    use super::*;
+
+    /// Paper, Fig. 3(b),(e): (1e-2, 0.1, 1) is chaotic with λ1 ≈ 4.4 1/s (here: the reference
+    /// of a run at rtol 1e-10 within 4 standard errors of the classifier's 200-s estimate, ±0.45
+    /// 1/s, see `common`); the zero is exact, the 0–1 test and the spectrum agree, the tangent
+    /// map's defect is at the tolerance's level and the re-check at rtol/10 gives the same class.
+    #[test]
+    #[ignore = "slow: about 25 s of CPU; run by `just test-slow`"]
+    fn paper_chaotic_point_with_its_evidence() {
+        let r = run(1e-2, 0.1, 1.0);
+        assert_eq!(r.class, Class::Chaotic, "{r:?}");
+        common::chaotic_lambda1_agrees(r.exponents[0], r.t_measured).unwrap();
+        let z = r
+            .exponent_kinds
+            .iter()
+            .position(|&k| k == ExponentKind::ExactZero)
+            .unwrap();
+        assert_eq!(r.exponents[z], 0.0);
+        let ev = &r.evidence;
+        assert!(
+            ev.zero_one.as_ref().unwrap().value.k > 0.9,
+            "{:?}",
+            ev.zero_one
+        );
+        assert!(ev.spectrum.as_ref().unwrap().value.broadband_fraction > 0.03);
+        assert!(ev.recheck.as_ref().unwrap().agrees);
+        let d = r.flow_tangent_defect.unwrap();
+        assert!(d.rate.abs() < 1e-4 && d.max_relative < 1e-4, "{d:?}");
+        let e = ev.exponents.as_ref().unwrap();
+        assert!(
+            e.z > 4.0,
+            "Bonferroni over {} looks with {} batches: z = {}",
+            e.looks_planned,
+            e.n_batches,
+            e.z
+        );
+    }
+
+    /// The paper's named point (1e-2, 1e-4, 4), CI's shorter check: the first 150 s spiral out
+    /// (the amplitude of α grows by about 6 % per 20 s window), and no five consecutive windows
+    /// pass the trend test there. About 280 s of CPU, on one core (measured 2026-12-22).
+    #[test]
+    #[ignore = "slow: about 5 minutes of CPU; run by `just test-slow`"]
+    fn slow_spiral_at_the_papers_point_is_not_stationary() {
+        let s = ClassifierSettings {
+            t_transient_max: 150.0,
+            // Stop after the transient: no measurement.
+            lyap_min_s: 1.0,
+            lyap_max_s: 1.0,
+            recheck_factor: 0.0,
+            max_restarts: 0,
+            ..ClassifierSettings::default()
+        };
+        let r = run_with(1e-2, 1e-4, 4.0, &s);
+        let t = r.evidence.transient.as_ref().unwrap();
+        assert!(!t.stationary, "{t:?}");
+        assert!(t.windows >= 6, "{t:?}");
+    }
 }
 
 /// The full run: the transient lasts past the spiral's end (≥ 250 s) and the attractor after
