@@ -2,8 +2,9 @@
 //! paper grid (`results/paper-fig5`: `quasi_periodic`, decided there by the exponents' band
 //! only at the last horizon, 6400 s of measurement, λ = 0.0001 ± 0.0062), the weighted
 //! Birkhoff averages of the section points decide `quasi_periodic` by the second look (400 s,
-//! a sixteenth of that measurement). One start and no re-check keep the test short (release
-//! mode: `cargo test --release`).
+//! a sixteenth of that measurement). One start and no re-check keep the test to about a
+//! minute of CPU (release mode), still too long for the quick command: it is `#[ignore]`d in
+//! `slow`, run by `just test-slow`, which CI runs after the quick command.
 
 use peel_model::Params;
 use peel_sweep::record::{Indication, StartKind};
@@ -17,50 +18,55 @@ fn settings() -> ClassifierSettings {
     }
 }
 
-/// With the certificate: `quasi_periodic` by the second horizon (400 s; measured: 9.3 digits
-/// at 200 s with 3620 points per half, 10.1 at 400 s, against `birkhoff_torus_digits` = 10),
-/// the leading exponent's interval about 0; the indicator says regular. Without it and with
-/// the measurement cut at 400 s, the exponents' band (±0.075 there, against `zero_tol` =
-/// 0.01) decides nothing: the certificate, not the exponents, decided.
-#[test]
-fn birkhoff_averages_certify_the_torus_by_the_second_look() {
-    let p = Params::new(1e-3, 0.1, 2.0).unwrap();
-    let s = settings();
-    let r = classify(&p, &s);
-    for l in &r.evidence.chain {
-        eprintln!("  {l}");
-    }
-    assert_eq!(r.class, Class::QuasiPeriodic, "{:?}", r.evidence.chain);
-    let ex = r.evidence.exponents.as_ref().unwrap();
-    for l in &ex.looks {
-        eprintln!(
-            "  look at {:.0} s: λa = {:.4} ± {:.4}, Birkhoff {:?} digits at N = {:?}",
-            l.t, l.exponents[0], l.bounds[0], l.birkhoff_digits, l.birkhoff_n
-        );
-    }
-    assert!(ex.torus_certificate, "{ex:?}");
-    let by = 2.0 * s.lyap_min_s;
-    assert!(ex.decided_at.is_some_and(|h| h <= by), "{ex:?}");
-    let look = ex.looks.last().unwrap();
-    assert_eq!(look.decided, None, "the exponents alone decided nothing");
-    assert!(look.exponents[0].abs() <= look.bounds[0], "{look:?}");
-    assert!(look.birkhoff_digits.unwrap() >= s.birkhoff_torus_digits);
-    let b = r.evidence.birkhoff.as_ref().unwrap();
-    assert_eq!(b.indicates, Indication::Regular);
-    assert!(b.value.n >= s.birkhoff_min_points, "{:?}", b.value);
-    // The look closes at the first section crossing past its horizon.
-    assert!(r.t_measured < by + 5.0, "{}", r.t_measured);
+mod slow {
+    use super::*;
 
-    let without = ClassifierSettings {
-        torus_certificate: false,
-        lyap_max_s: 2.0 * s.lyap_min_s,
-        ..s.clone()
-    };
-    let q = classify(&p, &without);
-    assert_eq!(q.class, Class::Undecided, "{:?}", q.evidence.chain);
-    let ex = q.evidence.exponents.as_ref().unwrap();
-    assert!(!ex.torus_certificate && ex.decided_at.is_none(), "{ex:?}");
-    // The digits are the same indication without the certificate deciding.
-    let b = q.evidence.birkhoff.as_ref().unwrap();
-    assert_eq!(b.indicates, Indication::Regular, "{:?}", b.value);
+    /// With the certificate: `quasi_periodic` by the second horizon (400 s; measured: 9.3 digits
+    /// at 200 s with 3620 points per half, 10.1 at 400 s, against `birkhoff_torus_digits` = 10),
+    /// the leading exponent's interval about 0; the indicator says regular. Without it and with
+    /// the measurement cut at 400 s, the exponents' band (±0.075 there, against `zero_tol` =
+    /// 0.01) decides nothing: the certificate, not the exponents, decided.
+    #[test]
+    #[ignore = "slow: about a minute of CPU; run by `just test-slow`"]
+    fn birkhoff_averages_certify_the_torus_by_the_second_look() {
+        let p = Params::new(1e-3, 0.1, 2.0).unwrap();
+        let s = settings();
+        let r = classify(&p, &s);
+        for l in &r.evidence.chain {
+            eprintln!("  {l}");
+        }
+        assert_eq!(r.class, Class::QuasiPeriodic, "{:?}", r.evidence.chain);
+        let ex = r.evidence.exponents.as_ref().unwrap();
+        for l in &ex.looks {
+            eprintln!(
+                "  look at {:.0} s: λa = {:.4} ± {:.4}, Birkhoff {:?} digits at N = {:?}",
+                l.t, l.exponents[0], l.bounds[0], l.birkhoff_digits, l.birkhoff_n
+            );
+        }
+        assert!(ex.torus_certificate, "{ex:?}");
+        let by = 2.0 * s.lyap_min_s;
+        assert!(ex.decided_at.is_some_and(|h| h <= by), "{ex:?}");
+        let look = ex.looks.last().unwrap();
+        assert_eq!(look.decided, None, "the exponents alone decided nothing");
+        assert!(look.exponents[0].abs() <= look.bounds[0], "{look:?}");
+        assert!(look.birkhoff_digits.unwrap() >= s.birkhoff_torus_digits);
+        let b = r.evidence.birkhoff.as_ref().unwrap();
+        assert_eq!(b.indicates, Indication::Regular);
+        assert!(b.value.n >= s.birkhoff_min_points, "{:?}", b.value);
+        // The look closes at the first section crossing past its horizon.
+        assert!(r.t_measured < by + 5.0, "{}", r.t_measured);
+
+        let without = ClassifierSettings {
+            torus_certificate: false,
+            lyap_max_s: 2.0 * s.lyap_min_s,
+            ..s.clone()
+        };
+        let q = classify(&p, &without);
+        assert_eq!(q.class, Class::Undecided, "{:?}", q.evidence.chain);
+        let ex = q.evidence.exponents.as_ref().unwrap();
+        assert!(!ex.torus_certificate && ex.decided_at.is_none(), "{ex:?}");
+        // The digits are the same indication without the certificate deciding.
+        let b = q.evidence.birkhoff.as_ref().unwrap();
+        assert_eq!(b.indicates, Indication::Regular, "{:?}", b.value);
+    }
 }
