@@ -1,7 +1,8 @@
 //! Validation of the QR Lyapunov spectrum and the Floquet exponents against published
 //! values and invariants. These runs need release-mode speed: CI runs them with
 //! `cargo test --profile ci` (see README). Heavier convergence runs are `#[ignore]`d and run
-//! by `just test-long`.
+//! by `just test-long`; the Rosenbrock run of the paper's λ1 over 1000 s is in `slow`, run by
+//! `just test-slow`.
 
 use peel_lyapunov::{floquet, spectrum, Settings, ZeroMode};
 use peel_model::{Params, TapeModel};
@@ -280,29 +281,36 @@ fn tape_tangents_match_finite_differences_of_the_flow() {
     }
 }
 
-/// Paper, Fig. 3(e): at (I, m, V) = (1e-2, 0.1, 1) the largest exponent is about 4.4 1/s.
-/// k = 1 (the flow column plus one) with the tangents inside the error control; 1000 s measured.
-#[test]
-fn tape_chaotic_point_leading_exponent_is_the_papers() {
-    let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
-    let mut y0 = m.fixed_point();
-    y0[3] *= 1.01;
-    let s = Settings {
-        k: 1,
-        transient: 100.0,
-        tangent_transient: 10.0,
-        t_measure: 1000.0,
-        ..Settings::default()
-    };
-    let cfg = RodasConfig::default().with_rtol(1e-8).with_atol(1e-10);
-    let sp = spectrum(&m, &cfg, 0.0, y0, &s, None).unwrap();
-    eprintln!("λ1 = {} ± {}", sp.exponents[0], sp.stderr[0]);
-    assert!(
-        (sp.exponents[0] - 4.4).abs() < 0.15,
-        "λ1 = {} ± {}",
-        sp.exponents[0],
-        sp.stderr[0]
-    );
+mod slow {
+    use super::*;
+
+    /// Paper, Fig. 3(e): at (I, m, V) = (1e-2, 0.1, 1) the largest exponent is about 4.4 1/s.
+    /// k = 1 (the flow column plus one) with the tangents inside the error control; 1000 s
+    /// measured. `#[ignore]`d (`just test-slow`, which CI runs after the quick command): the
+    /// quick command checks the same bound on the NDF (`tests/ndf.rs`) at a sixth of the CPU.
+    #[test]
+    #[ignore = "slow: about 35 s of CPU; run by `just test-slow`"]
+    fn tape_chaotic_point_leading_exponent_is_the_papers() {
+        let m = TapeModel::new(Params::new(1e-2, 0.1, 1.0).unwrap()).unwrap();
+        let mut y0 = m.fixed_point();
+        y0[3] *= 1.01;
+        let s = Settings {
+            k: 1,
+            transient: 100.0,
+            tangent_transient: 10.0,
+            t_measure: 1000.0,
+            ..Settings::default()
+        };
+        let cfg = RodasConfig::default().with_rtol(1e-8).with_atol(1e-10);
+        let sp = spectrum(&m, &cfg, 0.0, y0, &s, None).unwrap();
+        eprintln!("λ1 = {} ± {}", sp.exponents[0], sp.stderr[0]);
+        assert!(
+            (sp.exponents[0] - 4.4).abs() < 0.15,
+            "λ1 = {} ± {}",
+            sp.exponents[0],
+            sp.stderr[0]
+        );
+    }
 }
 
 /// λ1 at (1e-2, 0.1, 1) and its error, from an independent run at a tighter tolerance:
