@@ -4,18 +4,28 @@
 build:
     cargo build --release
 
-# The CI test command (release-speed numerics), then the known classifications.
+# The quick test command of README (release-speed numerics), then the known classifications
+# with the binary that `cargo test` built: `cargo run` would build the workspace again (without
+# the dev-dependencies, crates it shares with them get other features). About 10 minutes on 2
+# cores from a fresh clone, the build included (docs/testing.md). CI runs it, then test-slow.
 test:
     cargo test --workspace --profile ci
-    cargo run --profile ci --quiet -- check
+    target/ci/peel check
+
+# The slow end-to-end tests, `#[ignore]`d in modules `slow` (the filter `slow::`): the
+# classifier's chaotic point with its evidence and its spiral at (1e-2, 1e-4, 4), the torus
+# certificate, the Rosenbrock λ1 over 1000 s and `peel bifurcation` killed and resumed. About
+# 7 minutes on 2 cores after `just test` (docs/testing.md); CI runs it after `just test`.
+test-slow:
+    cargo test --workspace --profile ci -- --ignored slow::
 
 # Long runs kept out of CI (#[ignore]d): the Lorenz spectrum and the tape's λ1 against
-# published values (crates/lyapunov/tests/long_convergence.rs) and the classifier's full run
-# at (1e-2, 1e-4, 4) (crates/sweep/tests/classify.rs). About 8 minutes on 2 cores; no cluster
-# needed (the Slurm test is not built without its feature). The hour-long horizon check has
-# its own recipe, test-horizon.
+# published values (crates/lyapunov/tests/long_convergence.rs) and the classifier's full runs
+# at (1e-2, 1e-4, 4) (crates/sweep/tests/classify.rs). No cluster needed (the Slurm test is
+# not built without its feature). The hour-long horizon check has its own recipe,
+# test-horizon, and the `slow::` tests theirs, test-slow (CI runs those).
 test-long:
-    cargo test --workspace --profile ci -- --ignored --nocapture --skip doubling_the_longest_measurement
+    cargo test --workspace --profile ci -- --ignored --nocapture --skip doubling_the_longest_measurement --skip slow::
 
 # The Slurm test of CI (as root: installs Slurm and munge, starts a throw-away cluster, runs
 # tests/slurm.rs with the feature slurm-test).
