@@ -6,8 +6,8 @@ build:
 
 # The quick test command of README (release-speed numerics), then the known classifications
 # with the binary that `cargo test` built: `cargo run` would build the workspace again (without
-# the dev-dependencies, crates it shares with them get other features). About 10 minutes on 2
-# cores from a fresh clone, the build included (docs/testing.md). CI runs it, then test-slow.
+# the dev-dependencies, crates it shares with them get other features). About 800 s of CPU
+# from a fresh clone, the build included; times in docs/testing.md. CI runs it, then test-slow.
 test:
     cargo test --workspace --profile ci
     target/ci/peel check
@@ -15,7 +15,7 @@ test:
 # The slow end-to-end tests, `#[ignore]`d in modules `slow` (the filter `slow::`): the
 # classifier's chaotic point with its evidence and its spiral at (1e-2, 1e-4, 4), the torus
 # certificate, the Rosenbrock λ1 over 1000 s and `peel bifurcation` killed and resumed. About
-# 7 minutes on 2 cores after `just test` (docs/testing.md); CI runs it after `just test`.
+# 430 s of CPU and 7½ minutes after `just test` (docs/testing.md); CI runs it after that.
 test-slow:
     cargo test --workspace --profile ci -- --ignored slow::
 
