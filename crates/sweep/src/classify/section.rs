@@ -149,6 +149,12 @@ impl Section {
         let start = (0..n.saturating_sub(p))
             .min_by(|&a, &b| closure(a).total_cmp(&closure(b)).then(b.cmp(&a)))
             .unwrap_or(0);
+        self.stretch(start, p, velocity)
+    }
+
+    /// The `p` crossings from index `start` as states on the section `v = velocity`, with the
+    /// time from each to the next.
+    fn stretch(&self, start: usize, p: usize, velocity: f64) -> (Vec<[f64; 4]>, Vec<f64>) {
         let states = (start..start + p)
             .map(|i| {
                 let [a, w, u] = self.pts[i];
@@ -164,17 +170,7 @@ impl Section {
     /// The `p` crossings before the last, as states on the section `v = velocity`, with the
     /// time from each to the next.
     pub fn last_period(&self, p: usize, velocity: f64) -> (Vec<[f64; 4]>, Vec<f64>) {
-        let n = self.pts.len();
-        let states = (n - 1 - p..n - 1)
-            .map(|i| {
-                let [a, w, u] = self.pts[i];
-                [a, w, u, velocity]
-            })
-            .collect();
-        let durations = (n - 1 - p..n - 1)
-            .map(|i| self.times[i + 1] - self.times[i])
-            .collect();
-        (states, durations)
+        self.stretch(self.pts.len() - 1 - p, p, velocity)
     }
 
     /// The scaled distance of each of the last `n` points to the nearest of `cycle`'s
