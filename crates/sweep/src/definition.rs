@@ -121,6 +121,20 @@ impl SweepDefinition {
         Self::from_json_str(&read_text(path)?, path)
     }
 
+    /// Parses a definition recorded by peel (the `definition` of a directory's `sweep.json`).
+    /// A recorded classifier without `integrator` is a Rosenbrock one (recorded settings
+    /// leave `rosenbrock` out, and every definition written while it was the default left
+    /// it out), so the key is put back before the definition is read as a user's, where a
+    /// missing `integrator` is the default, the NDF.
+    pub fn from_recorded(definition: &Value, origin: impl AsRef<Path>) -> Result<Self, SweepError> {
+        let mut def = definition.clone();
+        if let Some(Value::Object(c)) = def.get_mut("classifier") {
+            c.entry("integrator")
+                .or_insert_with(|| Value::String("rosenbrock".into()));
+        }
+        Self::from_json_str(&def.to_string(), origin)
+    }
+
     /// Parses and validates a definition; `origin` names it in error messages.
     pub fn from_json_str(text: &str, origin: impl AsRef<Path>) -> Result<Self, SweepError> {
         let path = origin.as_ref();

@@ -184,7 +184,7 @@ fn plan_of(def: &SweepDefinition, inputs: &[(PathBuf, Option<Shard>)]) -> Result
 fn recorded_definition(dir: &Path) -> Result<(SweepDefinition, String), SweepError> {
     let sweep_path = dir.join(SWEEP_FILE);
     let sf = read_sweep_file(dir)?;
-    let def = SweepDefinition::from_json_str(&sf.definition.to_string(), &sweep_path)?;
+    let def = SweepDefinition::from_recorded(&sf.definition, &sweep_path)?;
     if def.fingerprint() != sf.fingerprint {
         return Err(SweepError::Corrupt {
             path: sweep_path,

@@ -252,3 +252,52 @@ fn shipped_sweeps_parse() {
         "a stable point"
     );
 }
+
+/// The repository's root, where `results/` and `sweeps/` are.
+fn root() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+/// Every committed results directory's recorded definition reads back with the fingerprint it
+/// was stored with. The Rosenbrock ones leave `integrator` out, so this fails if a recorded
+/// definition took the classifier's default (the NDF) for a missing key.
+#[test]
+fn committed_definitions_keep_their_fingerprints() {
+    let mut seen = 0;
+    for entry in std::fs::read_dir(root().join("results")).unwrap() {
+        let dir = entry.unwrap().path();
+        if !dir.join("sweep.json").exists() {
+            continue;
+        }
+        let sf = peel_sweep::store::read_sweep_file(&dir).unwrap();
+        let def = SweepDefinition::from_recorded(&sf.definition, dir.join("sweep.json")).unwrap();
+        assert_eq!(def.fingerprint(), sf.fingerprint, "{}", dir.display());
+        seen += 1;
+    }
+    assert!(seen >= 5, "{seen} committed results directories");
+}
+
+/// A sweep file and the committed results directory of the same name hold the same sweep, so
+/// that `peel sweep sweeps/<name>.json` resumes the committed results instead of refusing them.
+#[test]
+fn sweep_files_match_their_committed_results() {
+    let mut seen = Vec::new();
+    for entry in std::fs::read_dir(root().join("sweeps")).unwrap() {
+        let file = entry.unwrap().path();
+        let def = SweepDefinition::from_file(&file).unwrap();
+        let dir = root().join(def.default_output());
+        if !dir.join("sweep.json").exists() {
+            continue;
+        }
+        let sf = peel_sweep::store::read_sweep_file(&dir).unwrap();
+        assert_eq!(
+            def.fingerprint(),
+            sf.fingerprint,
+            "{} against {}",
+            file.display(),
+            dir.display()
+        );
+        seen.push(file);
+    }
+    assert!(seen.len() >= 4, "{seen:?}");
+}

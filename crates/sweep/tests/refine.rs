@@ -420,13 +420,13 @@ fn refinement_changes_the_fingerprint_and_a_grid_keeps_its_own() {
     .unwrap();
     assert_ne!(refined.fingerprint(), grid.fingerprint());
     assert_eq!(refined.points(), grid.points(), "level 0 is the grid");
-    // The committed results of a grid still carry the fingerprint their definition gives:
-    // their sweep.json, copied to the fixture (`cp results/paper-fig5/sweep.json
-    // tests/fixtures/paper-fig5/`) so that a change of the fingerprint shows here without an
-    // hour's regeneration of the grid.
+    // A grid recorded by an older peel still carries the fingerprint its definition gives:
+    // the fixture is the sweep.json of the Rodas4 paper grid from three starts (committed as
+    // results/paper-fig5 until the NDF became the default), which leaves `integrator` out,
+    // so a change of the fingerprint or of how a recorded definition is read shows here.
     let dir = fixtures().join("paper-fig5");
     let sf = read_sweep_file(&dir).unwrap();
-    let def = SweepDefinition::from_json_str(&sf.definition.to_string(), "sweep.json").unwrap();
+    let def = SweepDefinition::from_recorded(&sf.definition, "sweep.json").unwrap();
     assert_eq!(def.fingerprint(), sf.fingerprint);
 }
 

@@ -16,7 +16,7 @@ use crate::FigureError;
 /// The definition recorded in `dir/sweep.json`, if it can be read.
 fn definition(dir: &Path) -> Option<SweepDefinition> {
     let sf = read_sweep_file(dir).ok()?;
-    SweepDefinition::from_json_str(&sf.definition.to_string(), dir.join("sweep.json")).ok()
+    SweepDefinition::from_recorded(&sf.definition, dir.join("sweep.json")).ok()
 }
 
 /// What is drawn: the title, the view, and the regions when the view has them.

@@ -21,21 +21,32 @@ use crate::SweepError;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ClassifierSettings {
-    /// The integrator's method, `rodas4` (the default; every committed result) or `rodas5p`
-    /// (fewer steps at tight tolerances, BENCHMARKS.md). Left out of the recorded settings
+    /// The Rosenbrock integrator's method, `rodas4` (the default) or `rodas5p` (fewer steps
+    /// at tight tolerances, BENCHMARKS.md); also the method of the fixed point's stability
+    /// run and of the Floquet monodromy, whatever `integrator` says. Left out of the recorded settings
     /// when it is the default, so sweeps written before the choice existed resume and hash
     /// as they did.
     #[serde(skip_serializing_if = "Method::is_default")]
     #[schemars(schema_with = "method_schema")]
     pub method: Method,
     /// The integrator of the transient and of the measurement with tangents (exponents,
-    /// indicators, re-check): `rosenbrock` (the default, with `method`; every committed
-    /// result but `results/paper-fig5-ndf`) or `ndf` (the variable-order NDF, `peel_solver::Bdf`, the flow column carried
-    /// with its history). The fixed point's stability run and the Floquet monodromy stay on
-    /// the Rosenbrock method. One integrator from the transient on, because the window
-    /// statistics are sums over the steps and must continue over the same kind of steps.
-    /// Left out of the recorded settings when it is the default.
-    #[serde(skip_serializing_if = "Integrator::is_default")]
+    /// indicators, re-check): `ndf` (the default: the variable-order NDF, `peel_solver::Bdf`,
+    /// the flow column carried with its history) or `rosenbrock` (with `method`). The fixed
+    /// point's stability run and the Floquet monodromy stay on the Rosenbrock method. One
+    /// integrator from the transient on, because the window statistics are sums over the
+    /// steps and must continue over the same kind of steps. docs/classifier.md says how the
+    /// default was chosen (the paper grid on both).
+    ///
+    /// Left out of the recorded settings when it is `rosenbrock`: every record and recorded
+    /// definition written before the NDF became the default left it out then, so recorded
+    /// settings without it are Rosenbrock ones (the serde default here) and keep their
+    /// fingerprint. What a user writes (a settings file, a definition's `classifier`) takes
+    /// the default, the NDF, for a missing key instead: [`parse_settings`] puts it in.
+    #[serde(
+        default = "recorded_default_integrator",
+        skip_serializing_if = "unchanged::rosenbrock"
+    )]
+    #[schemars(schema_with = "integrator_schema")]
     pub integrator: Integrator,
     /// State tolerances of the integrator.
     pub rtol: f64,
@@ -190,11 +201,21 @@ fn method_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
     schemars::json_schema!({"type": "string", "enum": names, "default": Method::default().name()})
 }
 
+/// The integrator of recorded settings that leave it out (see `integrator`).
+fn recorded_default_integrator() -> Integrator {
+    Integrator::Rosenbrock
+}
+
+/// `integrator`'s schema: the names it reads, and the default of what a user writes.
+fn integrator_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+    schemars::json_schema!({"type": "string", "enum": ["ndf", "rosenbrock"], "default": "ndf"})
+}
+
 impl Default for ClassifierSettings {
     fn default() -> Self {
         ClassifierSettings {
             method: Method::Rodas4,
-            integrator: Integrator::Rosenbrock,
+            integrator: Integrator::Ndf,
             rtol: 1e-8,
             atol: 1e-10,
             tangent_tol: 1e-6,
@@ -392,7 +413,13 @@ pub(crate) fn parse_settings(
         prefix
     };
     let obj = object(path, at, v)?;
-    match serde_json::from_value::<ClassifierSettings>(v.clone()) {
+    let mut v = v.clone();
+    if let Value::Object(o) = &mut v {
+        o.entry("integrator").or_insert_with(|| {
+            serde_json::to_value(ClassifierSettings::default().integrator).unwrap_or(Value::Null)
+        });
+    }
+    match serde_json::from_value::<ClassifierSettings>(v) {
         Ok(s) => Ok(s),
         Err(e) => {
             // The settings have serde defaults, so each key can be tried alone to find the
@@ -413,7 +440,11 @@ pub(crate) fn parse_settings(
 /// differ from their defaults (as `method` and `integrator` are), so that a definition written
 /// before them reads back with the fingerprint it was stored with.
 mod unchanged {
-    use super::ClassifierSettings;
+    use super::{ClassifierSettings, Integrator};
+
+    pub(super) fn rosenbrock(x: &Integrator) -> bool {
+        *x == Integrator::Rosenbrock
+    }
 
     pub(super) fn shoot_seed_tol(x: &f64) -> bool {
         *x == ClassifierSettings::default().shoot_seed_tol
@@ -487,5 +518,27 @@ mod tests {
             .invalid()
             .unwrap()
             .contains("`k`"));
+    }
+
+    /// What a user writes without `integrator` gets the NDF; recorded settings without it
+    /// (every record written while Rosenbrock was the default) are Rosenbrock ones, and the
+    /// Rosenbrock choice is still left out when written, so their fingerprints stay.
+    #[test]
+    fn a_missing_integrator_is_the_ndf_when_written_and_rosenbrock_when_recorded() {
+        let user = ClassifierSettings::from_json_str("{}", "s.json").unwrap();
+        assert_eq!(user.integrator, Integrator::Ndf);
+        assert_eq!(user, ClassifierSettings::default());
+        let recorded: ClassifierSettings = serde_json::from_str("{}").unwrap();
+        assert_eq!(recorded.integrator, Integrator::Rosenbrock);
+        let explicit =
+            ClassifierSettings::from_json_str(r#"{"integrator": "rosenbrock"}"#, "s.json").unwrap();
+        let v = serde_json::to_value(&explicit).unwrap();
+        assert!(v.get("integrator").is_none(), "{v}");
+        let back: ClassifierSettings = serde_json::from_value(v).unwrap();
+        assert_eq!(back, explicit);
+        let v = serde_json::to_value(&user).unwrap();
+        assert_eq!(v["integrator"], "ndf");
+        let back: ClassifierSettings = serde_json::from_value(v).unwrap();
+        assert_eq!(back, user);
     }
 }
