@@ -88,3 +88,70 @@ fn an_unmatched_marker_is_a_usage_error() {
     let e = stderr(&o);
     assert!(e.contains(&format!("{}:3:", doc.display())), "{e}");
 }
+
+/// `compare:<a>:<b>` on two directories made from three points of the committed grid, the
+/// second with one class changed and every point's accepted steps doubled: the changed point
+/// in a table, two of three the same, the step ratio 2×; and `attractors:<dir>` lists the
+/// points with more than one attractor, or says there are none.
+#[test]
+fn compare_names_the_points_that_differ_and_the_cost_ratio() {
+    let root_dir = common::tmp_dir("report", "compare");
+    let lines: Vec<serde_json::Value> =
+        fs::read_to_string(root().join("results/paper-fig5/points.jsonl"))
+            .unwrap()
+            .lines()
+            .filter(|l| !l.contains("\"multistable\""))
+            .take(3)
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+    let write = |name: &str, points: &[serde_json::Value]| {
+        let d = root_dir.join(name);
+        fs::create_dir_all(&d).unwrap();
+        let text: Vec<String> = points.iter().map(|p| p.to_string()).collect();
+        fs::write(d.join("points.jsonl"), text.join("\n") + "\n").unwrap();
+    };
+    write("a", &lines);
+    let mut b = lines.clone();
+    b[1]["class"] = "chaotic".into();
+    for p in &mut b {
+        let n = p["stats"]["n_accepted"].as_u64().unwrap();
+        p["stats"]["n_accepted"] = (2 * n).into();
+    }
+    write("b", &b);
+    let doc = root_dir.join("doc.md");
+    fs::write(
+        &doc,
+        "<!-- report:compare:a:b -->\n<!-- report:end -->\n\n\
+         <!-- report:attractors:a -->\n<!-- report:end -->\n",
+    )
+    .unwrap();
+    let o = cmd(&[
+        "report",
+        "--results",
+        root_dir.to_str().unwrap(),
+        doc.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = fs::read_to_string(&doc).unwrap();
+    assert!(
+        text.contains("| (I, m, V) | a | b | steps a | steps b |"),
+        "{text}"
+    );
+    let changed = lines[1]["class"].as_str().unwrap();
+    assert!(text.contains(&format!("| {changed} | chaotic |")), "{text}");
+    assert!(
+        text.contains("3 points in both, 2 with the same class."),
+        "{text}"
+    );
+    assert!(text.contains("accepted steps 2.00×"), "{text}");
+    assert!(
+        text.contains("median per point 2.00×), point walls 1.00×"),
+        "{text}"
+    );
+    assert!(
+        text.contains("No point has more than one attractor."),
+        "{text}"
+    );
+}

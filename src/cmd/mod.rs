@@ -7,6 +7,7 @@ mod model;
 mod plot;
 mod report;
 mod report_blocks;
+mod report_compare;
 mod report_format;
 mod shell;
 mod slurm_script;

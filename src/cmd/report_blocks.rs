@@ -97,6 +97,18 @@ pub const GENERATORS: &[Generator] = &[
         run: walls,
     },
     Generator {
+        name: "compare",
+        args: "<dir>:<dir>",
+        shape: Shape::Block,
+        run: super::report_compare::compare,
+    },
+    Generator {
+        name: "attractors",
+        args: "<dir>",
+        shape: Shape::Block,
+        run: super::report_compare::attractors,
+    },
+    Generator {
         name: "refined",
         args: "<dir>",
         shape: Shape::Inline,
@@ -131,9 +143,9 @@ pub struct Results {
 
 /// One results directory as read.
 #[derive(Debug)]
-struct Dir {
+pub(super) struct Dir {
     path: PathBuf,
-    points: Vec<PointResult>,
+    pub(super) points: Vec<PointResult>,
     summary: SweepSummary,
 }
 
@@ -145,7 +157,7 @@ impl Results {
         }
     }
 
-    fn dir(&self, name: &str) -> Result<Rc<Dir>> {
+    pub(super) fn dir(&self, name: &str) -> Result<Rc<Dir>> {
         if let Some(d) = self.read.borrow().get(name) {
             return Ok(d.clone());
         }
@@ -417,7 +429,7 @@ fn refined(results: &Results, args: &[&str]) -> Result<String> {
 fn plan(d: &Dir) -> Result<Plan> {
     let sf = store::read_sweep_file(&d.path).map_err(|e| anyhow!("{}", sweep_message(&e)))?;
     let origin = d.path.join(store::SWEEP_FILE);
-    let def = SweepDefinition::from_json_str(&sf.definition.to_string(), &origin)
+    let def = SweepDefinition::from_recorded(&sf.definition, &origin)
         .map_err(|e| anyhow!("{}", sweep_message(&e)))?;
     if def.refine.is_none() {
         bail!("{}: not a refined sweep", origin.display());
@@ -517,7 +529,7 @@ fn class_words(c: Class) -> String {
 }
 
 /// `(1e-3, 1e-4, 1)`.
-fn triple(p: &PointResult) -> String {
+pub(super) fn triple(p: &PointResult) -> String {
     format!(
         "({}, {}, {})",
         coord(p.inertia),
