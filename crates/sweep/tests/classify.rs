@@ -228,25 +228,29 @@ fn papers_point_1e2_1e4_4_after_its_long_transient() {
     long_cycle_at_the_papers_point(&ClassifierSettings::default());
 }
 
-/// The same verdict on the NDF, whose section there scatters about the cycle (its error
-/// does not repeat with the orbit, docs/long-cycle.md): the exponents say `long_periodic`,
-/// the 0–1 test alone says chaos, and the cycle is certified from the median repeat.
-/// Measured: T = 0.2343053 s, second exponent −7.23 1/s, 191 s of wall on 2 cores.
+/// The default (the NDF) is the run above, whose section there scatters about the cycle (its
+/// error does not repeat with the orbit, docs/long-cycle.md): the exponents say
+/// `long_periodic`, the 0–1 test alone says chaos, and the cycle is certified from the median
+/// repeat (measured: T = 0.2343053 s, second exponent −7.23 1/s, 191 s of wall on 2 cores).
+/// On Rodas4 the section repeats the integrator's own errors and the best repeat seeds the
+/// certificate.
 #[test]
 #[ignore = "long: several minutes; run by `just test-long`"]
-fn papers_point_1e2_1e4_4_on_the_ndf() {
+fn papers_point_1e2_1e4_4_on_rodas4() {
     long_cycle_at_the_papers_point(&ClassifierSettings {
-        integrator: peel_solver::Integrator::Ndf,
+        integrator: peel_solver::Integrator::Rosenbrock,
         ..ClassifierSettings::default()
     });
 }
 
 /// The same verdict with the trajectory at rtol 1e-10 (the cycle then shot at 1e-11 and
-/// 1e-12): the certificate does not rest on a repeat tolerance met once.
+/// 1e-12): the certificate does not rest on a repeat tolerance met once. On Rodas4, where it
+/// was measured; the NDF at rtol 1e-10 is not run here.
 #[test]
 #[ignore = "long: tens of minutes; run by `just test-long`"]
 fn papers_point_1e2_1e4_4_at_rtol_1e_10() {
     long_cycle_at_the_papers_point(&ClassifierSettings {
+        integrator: peel_solver::Integrator::Rosenbrock,
         rtol: 1e-10,
         atol: 1e-12,
         starts: vec![peel_sweep::classify::StartKind::FixedPoint],
@@ -261,8 +265,14 @@ fn papers_point_1e2_1e4_4_at_rtol_1e_10() {
 /// unknown method is refused.
 #[test]
 fn rodas5p_classifies_the_papers_cycle_as_rodas4_does() {
-    let r4 = run(1e-2, 0.1, 4.0);
-    let s5: ClassifierSettings = serde_json::from_str(r#"{"method": "rodas5p"}"#).unwrap();
+    let rosenbrock = |text: &str| ClassifierSettings::from_json_str(text, "s.json").unwrap();
+    let r4 = run_with(
+        1e-2,
+        0.1,
+        4.0,
+        &rosenbrock(r#"{"integrator": "rosenbrock"}"#),
+    );
+    let s5 = rosenbrock(r#"{"integrator": "rosenbrock", "method": "rodas5p"}"#);
     let r5 = run_with(1e-2, 0.1, 4.0, &s5);
     assert_eq!(r5.class, Class::Periodic, "{r5:?}");
     let (t4, t5) = (r4.period.unwrap(), r5.period.unwrap());

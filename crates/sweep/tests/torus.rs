@@ -1,10 +1,15 @@
-//! The torus certificate on the tape: at (I, m, V) = (1e-3, 0.1, 2), a torus of the committed
-//! paper grid (`results/paper-fig5`: `quasi_periodic`, decided there by the exponents' band
-//! only at the last horizon, 6400 s of measurement, λ = 0.0001 ± 0.0062), the weighted
-//! Birkhoff averages of the section points decide `quasi_periodic` by the second look (400 s,
-//! a sixteenth of that measurement). One start and no re-check keep the test to about a
-//! minute of CPU (release mode), still too long for the quick command: it is `#[ignore]`d in
-//! `slow`, run by `just test-slow`, which CI runs after the quick command.
+//! The torus certificate on the tape: at (I, m, V) = (1e-3, 0.1, 2), a torus of the paper
+//! grid, the weighted Birkhoff averages of the section points decide `quasi_periodic` by the
+//! second look (400 s of measurement) on Rodas4, where the exponents' band alone decides only
+//! at the last horizon (6400 s). One start and no re-check keep the test to about a minute of
+//! CPU (release mode), still too long for the quick command: it is `#[ignore]`d in `slow`, run
+//! by `just test-slow`, which CI runs after the quick command.
+//!
+//! On Rodas4, not the default NDF: the NDF's section points there scatter about the torus by
+//! its local errors, which depend on its step-size and order history and so do not lie on one
+//! smooth invariant circle, and the digits stop at 7.9–9.5 over all six looks at rtol 1e-8,
+//! below `birkhoff_torus_digits` = 10 (the record of the point in `results/paper-fig5`), so
+//! the exponents decide it there at 6400 s (docs/classifier.md).
 
 use peel_model::Params;
 use peel_sweep::record::{Indication, StartKind};
@@ -12,6 +17,7 @@ use peel_sweep::{classify, Class, ClassifierSettings};
 
 fn settings() -> ClassifierSettings {
     ClassifierSettings {
+        integrator: peel_solver::Integrator::Rosenbrock,
         starts: vec![StartKind::FixedPoint],
         recheck_factor: 0.0,
         ..ClassifierSettings::default()

@@ -153,7 +153,7 @@ mod tests {
     #[test]
     fn the_slip_start_runs_on_and_the_steady_roll_stops_light_rolls() {
         // With the roll at V/R after the jump, Rodas4 (rtol 1e-8, atol 1e-10, the default
-        // settings) stalled at t = 0.0225 s at (1e-5, 0.1, 1) with v = 1e-16 m/s, and at
+        // tolerances) stalled at t = 0.0225 s at (1e-5, 0.1, 1) with v = 1e-16 m/s, and at
         // 0.0289 s at (1e-4, 0.1, 1); with ω = v/R it stalls at 0.052 s at (1e-2, 0.1, 1).
         // The weighted ω runs past 0.1 s at all three, and keeps v on the scale of V.
         let s = crate::ClassifierSettings::default();
