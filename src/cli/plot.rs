@@ -38,7 +38,8 @@ pub struct OutArgs {
     /// Output directory (created).
     #[arg(long, short = 'o', default_value = ".")]
     pub out: PathBuf,
-    /// File stem: writes NAME.svg, NAME.png and NAME.json (default: the command's).
+    /// File stem: writes NAME.svg and NAME.png, and NAME.json where the figure has numbers of
+    /// its own (not `diagram`, whose numbers are the points.jsonl) (default: the command's).
     #[arg(long)]
     pub name: Option<String>,
 }
