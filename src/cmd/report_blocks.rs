@@ -18,7 +18,7 @@ use peel_sweep::{
     store, Class, ExponentKind, PointKey, PointResult, SweepDefinition, SweepSummary,
 };
 
-use super::report_format::{coord, grouped, percent, row, secs, sig, table, with_error};
+use super::report_format::{coord, grouped, median, percent, row, secs, sig, table, with_error};
 use super::sweep::refine_note;
 use crate::report::{fmt_duration, sweep_message};
 
@@ -511,13 +511,7 @@ fn steps(pts: &[&PointResult]) -> f64 {
 }
 
 fn median_wall(pts: &[&PointResult]) -> f64 {
-    let mut w: Vec<f64> = pts.iter().map(|p| p.wall_s).collect();
-    w.sort_by(f64::total_cmp);
-    match w.len() {
-        0 => 0.0,
-        n if n % 2 == 1 => w[n / 2],
-        n => 0.5 * (w[n / 2 - 1] + w[n / 2]),
-    }
+    median(pts.iter().map(|p| p.wall_s).collect()).unwrap_or(0.0)
 }
 
 /// A class as prose names it: `long periodic`, `quasi-periodic`.

@@ -9,7 +9,7 @@ use anyhow::Result;
 use peel_sweep::{PointKey, PointResult};
 
 use super::report_blocks::{triple, Results};
-use super::report_format::{grouped, row, secs, sig, table};
+use super::report_format::{grouped, median, row, secs, sig, table};
 
 /// The points whose classes differ (a table, or a sentence that none do), then a line: the
 /// points both directories hold, how many have the same class, and `b`'s accepted steps and
@@ -45,56 +45,49 @@ pub(super) fn compare(results: &Results, args: &[&str]) -> Result<String> {
         }
         out.push_str(&table(&rows));
     }
-    let steps = |p: &PointResult| p.stats.n_accepted as f64;
-    let wall = |p: &PointResult| p.wall_s;
+    let steps = Ratio::of(&pairs, |p| p.stats.n_accepted as f64);
+    let walls = Ratio::of(&pairs, |p| p.wall_s);
     out.push_str(&format!(
-        "\n{} points in both, {} with the same class. {} against {}: accepted steps {} \
-         ({} against {}; median per point {}), point walls {} ({} s against {} s; median per \
-         point {}).\n",
+        "\n{} points in both, {} with the same class. {} against {}: accepted steps {}× \
+         ({} against {}; median per point {}×), point walls {}× ({} s against {} s; median \
+         per point {}×).\n",
         pairs.len(),
         pairs.len() - differ.len(),
         args[1],
         args[0],
-        ratio_text(&pairs, steps).0,
-        sig(sum(&pairs, steps, true), 3),
-        sig(sum(&pairs, steps, false), 3),
-        ratio_text(&pairs, steps).1,
-        ratio_text(&pairs, wall).0,
-        secs(sum(&pairs, wall, true)),
-        secs(sum(&pairs, wall, false)),
-        ratio_text(&pairs, wall).1,
+        sig(steps.b / steps.a, 3),
+        sig(steps.b, 3),
+        sig(steps.a, 3),
+        sig(steps.median, 3),
+        sig(walls.b / walls.a, 3),
+        secs(walls.b),
+        secs(walls.a),
+        sig(walls.median, 3),
     ));
     Ok(out)
 }
 
-type Pair<'a> = (&'a PointResult, &'a PointResult);
-
-/// The sum of `f` over the `b` side (`second`) or the `a` side of the pairs.
-fn sum(pairs: &[Pair<'_>], f: impl Fn(&PointResult) -> f64, second: bool) -> f64 {
-    pairs
-        .iter()
-        .map(|(p, q)| if second { f(q) } else { f(p) })
-        .sum()
+/// One quantity over the pairs: its sums on the `a` and `b` sides and the median of the
+/// per-point ratios b/a (over the points where `a`'s is positive).
+struct Ratio {
+    a: f64,
+    b: f64,
+    median: f64,
 }
 
-/// `b`'s total of `f` over `a`'s as `0.66×`, and the median of the per-point ratios.
-fn ratio_text(pairs: &[Pair<'_>], f: impl Fn(&PointResult) -> f64) -> (String, String) {
-    let total = sum(pairs, &f, true) / sum(pairs, &f, false);
-    let mut per: Vec<f64> = pairs
-        .iter()
-        .filter(|(p, _)| f(p) > 0.0)
-        .map(|(p, q)| f(q) / f(p))
-        .collect();
-    per.sort_by(f64::total_cmp);
-    let median = match per.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => per[n / 2],
-        n => 0.5 * (per[n / 2 - 1] + per[n / 2]),
-    };
-    (
-        format!("{}×", sig(total, 3)),
-        format!("{}×", sig(median, 3)),
-    )
+impl Ratio {
+    fn of(pairs: &[(&PointResult, &PointResult)], f: impl Fn(&PointResult) -> f64) -> Ratio {
+        let per = pairs
+            .iter()
+            .filter(|(p, _)| f(p) > 0.0)
+            .map(|(p, q)| f(q) / f(p))
+            .collect();
+        Ratio {
+            a: pairs.iter().map(|(p, _)| f(p)).sum(),
+            b: pairs.iter().map(|(_, q)| f(q)).sum(),
+            median: median(per).unwrap_or(f64::NAN),
+        }
+    }
 }
 
 /// The points with more than one attractor: per attractor its class, its period and section
@@ -117,16 +110,7 @@ pub(super) fn attractors(results: &Results, args: &[&str]) -> Result<String> {
                 if let Some(n) = a.section_points {
                     parts.push(n.to_string());
                 }
-                let starts: Vec<String> = a
-                    .starts
-                    .iter()
-                    .map(|s| {
-                        serde_json::to_value(s)
-                            .ok()
-                            .and_then(|v| v.as_str().map(str::to_string))
-                            .unwrap_or_else(|| format!("{s:?}"))
-                    })
-                    .collect();
+                let starts: Vec<&str> = a.starts.iter().map(|s| s.as_str()).collect();
                 format!("{}; {}", parts.join(", "), starts.join(", "))
             })
             .collect();
