@@ -155,3 +155,125 @@ fn compare_names_the_points_that_differ_and_the_cost_ratio() {
         "{text}"
     );
 }
+
+/// `census-from` counts per point the attractor one start reached, and `where` lists the
+/// points of a class; a start that no point ran and a class that no point has are errors.
+#[test]
+fn census_from_reads_one_start_and_where_lists_a_class() {
+    let root_dir = common::tmp_dir("report", "census-from");
+    let mut points: Vec<serde_json::Value> =
+        fs::read_to_string(root().join("results/paper-fig5/points.jsonl"))
+            .unwrap()
+            .lines()
+            .filter(|l| l.contains("\"class\":\"periodic\""))
+            .take(2)
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+    // The second point becomes multistable: the `stick` start reached a chaotic attractor.
+    let mut other = points[1]["attractors"][0].clone();
+    other["class"] = "chaotic".into();
+    other["starts"] = serde_json::json!(["stick"]);
+    points[1]["attractors"][0]["starts"] = serde_json::json!(["fixed_point", "slip"]);
+    points[1]["attractors"].as_array_mut().unwrap().push(other);
+    points[1]["class"] = "multistable".into();
+    let d = root_dir.join("g");
+    fs::create_dir_all(&d).unwrap();
+    let text: Vec<String> = points.iter().map(|p| p.to_string()).collect();
+    fs::write(d.join("points.jsonl"), text.join("\n") + "\n").unwrap();
+    let run = |body: &str| {
+        let doc = root_dir.join("doc.md");
+        fs::write(&doc, body).unwrap();
+        let o = cmd(&[
+            "report",
+            "--results",
+            root_dir.to_str().unwrap(),
+            doc.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+        (
+            o.status.success(),
+            fs::read_to_string(&doc).unwrap(),
+            stderr(&o),
+        )
+    };
+    let (ok, text, err) = run(
+        "a <!-- report:census-from:g:fixed_point --><!-- report:end -->, \
+         b <!-- report:census-from:g:stick --><!-- report:end -->, \
+         c <!-- report:where:g:multistable --><!-- report:end -->\n",
+    );
+    assert!(ok, "{err}");
+    assert!(
+        text.contains("2 points from the `fixed_point` start: 2 periodic"),
+        "{text}"
+    );
+    assert!(
+        text.contains("2 points from the `stick` start: 1 chaotic, 1 periodic"),
+        "{text}"
+    );
+    let f = |k: &str| points[1][k].as_f64().unwrap();
+    let second = format!("({:e}, {:e}, {})", f("inertia"), f("mass"), f("velocity"));
+    assert!(
+        text.contains(&format!(
+            "c <!-- report:where:g:multistable -->{second}<!--"
+        )),
+        "{second} in {text}"
+    );
+    let (ok, _, err) = run("<!-- report:census-from:g:seed --><!-- report:end -->\n");
+    assert!(
+        !ok && err.contains("no point was run from the start `seed`"),
+        "{err}"
+    );
+    let (ok, _, err) = run("<!-- report:where:g:arrest --><!-- report:end -->\n");
+    assert!(!ok && err.contains("no point is arrest"), "{err}");
+}
+
+/// `lyapunov` reads a `peel lyapunov --json` file (the flow's zero where `zero_index` puts
+/// it) and `history` the running λ1 of its CSV at a horizon; a horizon the CSV does not
+/// reach is an error, not its last row.
+#[test]
+fn lyapunov_and_history_read_one_run_s_files() {
+    let root_dir = common::tmp_dir("report", "lyapunov");
+    fs::write(
+        root_dir.join("run.json"),
+        r#"{"exponents":[0.0117,0.0],"stderr":[0.0044,0.0],"zero_index":1,
+            "t_measured":3200.0,"flow_tangent_defect":{"rate":3.3e-5},
+            "stats":{"n_accepted":202789201}}"#,
+    )
+    .unwrap();
+    fs::write(
+        root_dir.join("run.csv"),
+        "t,lambda1,lambda2\n400.0000008,2.1e-2,0e0\n800.00001,1.7e-2,0e0\n",
+    )
+    .unwrap();
+    let run = |body: &str| {
+        let doc = root_dir.join("doc.md");
+        fs::write(&doc, body).unwrap();
+        let o = cmd(&[
+            "report",
+            "--results",
+            root_dir.to_str().unwrap(),
+            doc.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+        (
+            o.status.success(),
+            fs::read_to_string(&doc).unwrap(),
+            stderr(&o),
+        )
+    };
+    let (ok, text, err) = run("a <!-- report:lyapunov:run.json --><!-- report:end -->; \
+         b <!-- report:history:run.csv:800 --><!-- report:end -->\n");
+    assert!(ok, "{err}");
+    assert!(
+        text.contains(
+            "-->λ = 0.0117 ± 0.0044, 0 (exact) 1/s over 3 200 s, flow-direction defect \
+             3.3e-5 1/s, 202 789 201 accepted steps<!--"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("-->0.0170<!--"), "{text}");
+    let (ok, _, err) = run("<!-- report:history:run.csv:1600 --><!-- report:end -->\n");
+    assert!(!ok && err.contains("no estimate at t = 1600 s"), "{err}");
+}

@@ -9,6 +9,7 @@ mod report;
 mod report_blocks;
 mod report_compare;
 mod report_format;
+mod report_runs;
 mod shell;
 mod slurm_script;
 mod submit;

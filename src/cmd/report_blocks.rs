@@ -91,6 +91,18 @@ pub const GENERATORS: &[Generator] = &[
         run: census,
     },
     Generator {
+        name: "census-from",
+        args: "<dir>:<start>",
+        shape: Shape::Inline,
+        run: super::report_compare::census_from,
+    },
+    Generator {
+        name: "where",
+        args: "<dir>:<class>",
+        shape: Shape::Inline,
+        run: super::report_compare::where_class,
+    },
+    Generator {
         name: "walls",
         args: "<dir>",
         shape: Shape::Inline,
@@ -107,6 +119,18 @@ pub const GENERATORS: &[Generator] = &[
         args: "<dir>",
         shape: Shape::Block,
         run: super::report_compare::attractors,
+    },
+    Generator {
+        name: "lyapunov",
+        args: "<file>",
+        shape: Shape::Inline,
+        run: super::report_runs::lyapunov,
+    },
+    Generator {
+        name: "history",
+        args: "<file>:<t>",
+        shape: Shape::Inline,
+        run: super::report_runs::history,
     },
     Generator {
         name: "refined",
@@ -144,7 +168,7 @@ pub struct Results {
 /// One results directory as read.
 #[derive(Debug)]
 pub(super) struct Dir {
-    path: PathBuf,
+    pub(super) path: PathBuf,
     pub(super) points: Vec<PointResult>,
     summary: SweepSummary,
 }
@@ -155,6 +179,11 @@ impl Results {
             root: root.to_path_buf(),
             read: RefCell::new(BTreeMap::new()),
         }
+    }
+
+    /// The directory that block arguments are relative to (`results/`).
+    pub(super) fn root(&self) -> &Path {
+        &self.root
     }
 
     pub(super) fn dir(&self, name: &str) -> Result<Rc<Dir>> {
@@ -515,7 +544,7 @@ fn median_wall(pts: &[&PointResult]) -> f64 {
 }
 
 /// A class as prose names it: `long periodic`, `quasi-periodic`.
-fn class_words(c: Class) -> String {
+pub(super) fn class_words(c: Class) -> String {
     match c {
         Class::QuasiPeriodic => "quasi-periodic".into(),
         c => c.as_str().replace('_', " "),

@@ -1,14 +1,16 @@
 //! Generators that read points side by side: `compare:<a>:<b>`, two results directories of
 //! the same grid computed two ways (another integrator, another commit), point by point:
 //! where the classes differ, and what each cost in accepted steps and point walls over the
-//! points both hold; `attractors:<dir>`, the multistable points with their attractors.
+//! points both hold; `attractors:<dir>`, the multistable points with their attractors;
+//! `census-from:<dir>:<start>`, the census the grid would show had it been run from one
+//! start alone (what the paper did); `where:<dir>:<class>`, the points of one class.
 
 use std::collections::BTreeMap;
 
-use anyhow::Result;
-use peel_sweep::{PointKey, PointResult};
+use anyhow::{anyhow, bail, Result};
+use peel_sweep::{Class, PointKey, PointResult};
 
-use super::report_blocks::{triple, Results};
+use super::report_blocks::{class_words, triple, Results};
 use super::report_format::{grouped, median, row, secs, sig, table};
 
 /// The points whose classes differ (a table, or a sentence that none do), then a line: the
@@ -120,4 +122,67 @@ pub(super) fn attractors(results: &Results, args: &[&str]) -> Result<String> {
         return Ok("No point has more than one attractor.\n".into());
     }
     Ok(table(&rows))
+}
+
+/// The census of the classes reached from one start: per point the class of the attractor
+/// that `start`'s run reached, the class itself where the point is not multistable. A point
+/// whose run from `start` named no attractor (it failed, or the front came to rest out of
+/// step with the roll) is counted as such.
+pub(super) fn census_from(results: &Results, args: &[&str]) -> Result<String> {
+    let d = results.dir(args[0])?;
+    let start = args[1];
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    let mut ran = false;
+    for p in &d.points {
+        let reached = p
+            .attractors
+            .iter()
+            .find(|a| a.starts.iter().any(|s| s.as_str() == start));
+        ran |= p.settings.starts.iter().any(|s| s.as_str() == start);
+        let words = match reached {
+            Some(a) => class_words(a.class),
+            None => "without an attractor".to_string(),
+        };
+        *counts.entry(words).or_default() += 1;
+    }
+    if !ran {
+        bail!(
+            "{}: no point was run from the start `{start}`",
+            d.path.display()
+        );
+    }
+    let mut by_count: Vec<(String, usize)> = counts.into_iter().collect();
+    by_count.sort_by_key(|(_, n)| std::cmp::Reverse(*n));
+    let classes: Vec<String> = by_count.iter().map(|(c, n)| format!("{n} {c}")).collect();
+    Ok(format!(
+        "{} points from the `{start}` start: {}",
+        d.points.len(),
+        classes.join(", ")
+    ))
+}
+
+/// The points of one class, in the directory's order: `(1e-4, 1e-4, 2), (1e-2, 1e-4, 2)`.
+pub(super) fn where_class(results: &Results, args: &[&str]) -> Result<String> {
+    let d = results.dir(args[0])?;
+    let class = Class::ALL
+        .into_iter()
+        .find(|c| c.as_str() == args[1])
+        .ok_or_else(|| {
+            let names: Vec<&str> = Class::ALL.iter().map(|c| c.as_str()).collect();
+            anyhow!(
+                "report:where: `{}` is not a class ({})",
+                args[1],
+                names.join(", ")
+            )
+        })?;
+    let at: Vec<String> = d
+        .points
+        .iter()
+        .filter(|p| p.class == class)
+        .map(triple)
+        .collect();
+    if at.is_empty() {
+        bail!("{}: no point is {}", d.path.display(), args[1]);
+    }
+    Ok(at.join(", "))
 }
