@@ -156,6 +156,26 @@ fn compare_names_the_points_that_differ_and_the_cost_ratio() {
     );
 }
 
+/// `peel report --results ROOT` on a scratch doc holding `body`: whether it succeeded, the
+/// doc as rewritten, and stderr.
+fn report_on(root_dir: &Path, body: &str) -> (bool, String, String) {
+    let doc = root_dir.join("doc.md");
+    fs::write(&doc, body).unwrap();
+    let o = cmd(&[
+        "report",
+        "--results",
+        root_dir.to_str().unwrap(),
+        doc.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    (
+        o.status.success(),
+        fs::read_to_string(&doc).unwrap(),
+        stderr(&o),
+    )
+}
+
 /// `census-from` counts per point the attractor one start reached, and `where` lists the
 /// points of a class; a start that no point ran and a class that no point has are errors.
 #[test]
@@ -180,23 +200,7 @@ fn census_from_reads_one_start_and_where_lists_a_class() {
     fs::create_dir_all(&d).unwrap();
     let text: Vec<String> = points.iter().map(|p| p.to_string()).collect();
     fs::write(d.join("points.jsonl"), text.join("\n") + "\n").unwrap();
-    let run = |body: &str| {
-        let doc = root_dir.join("doc.md");
-        fs::write(&doc, body).unwrap();
-        let o = cmd(&[
-            "report",
-            "--results",
-            root_dir.to_str().unwrap(),
-            doc.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-        (
-            o.status.success(),
-            fs::read_to_string(&doc).unwrap(),
-            stderr(&o),
-        )
-    };
+    let run = |body: &str| report_on(&root_dir, body);
     let (ok, text, err) = run(
         "a <!-- report:census-from:g:fixed_point --><!-- report:end -->, \
          b <!-- report:census-from:g:stick --><!-- report:end -->, \
@@ -246,23 +250,7 @@ fn lyapunov_and_history_read_one_run_s_files() {
         "t,lambda1,lambda2\n400.0000008,2.1e-2,0e0\n800.00001,1.7e-2,0e0\n",
     )
     .unwrap();
-    let run = |body: &str| {
-        let doc = root_dir.join("doc.md");
-        fs::write(&doc, body).unwrap();
-        let o = cmd(&[
-            "report",
-            "--results",
-            root_dir.to_str().unwrap(),
-            doc.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-        (
-            o.status.success(),
-            fs::read_to_string(&doc).unwrap(),
-            stderr(&o),
-        )
-    };
+    let run = |body: &str| report_on(&root_dir, body);
     let (ok, text, err) = run("a <!-- report:lyapunov:run.json --><!-- report:end -->; \
          b <!-- report:history:run.csv:800 --><!-- report:end -->\n");
     assert!(ok, "{err}");
