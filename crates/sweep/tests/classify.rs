@@ -199,6 +199,37 @@ mod slow {
         assert!(!t.stationary, "{t:?}");
         assert!(t.windows >= 6, "{t:?}");
     }
+
+    /// (0.1, 1.77e-4, 4), on the V = 4 plane next to a Neimark–Sacker point: a period-1 cycle
+    /// (T = 2.6408 ms) whose leading multiplier pair 0.99973 ± 0.02314i lies 6.7e-6 inside the
+    /// unit circle (Floquet exponent −2.5e-3 1/s), onto which the trajectory spirals over
+    /// hundreds of seconds. Recorded `undecided` by a classifier without the spiral's test
+    /// (results/overnight-v4 at d89fbae: "the attractor changed 4 times"). Measured here:
+    /// the largest distance over a turn falls as the multiplier predicts to 0.2 %, and the
+    /// point is periodic by t ≈ 323 s (26 s of CPU). The assertion allows the 10 % band the
+    /// classifier uses, so it fails if the test accepts a spiral that does not match.
+    #[test]
+    #[ignore = "slow: about 30 s of CPU; run by `just test-slow`"]
+    fn slow_spiral_onto_a_weakly_stable_cycle_is_periodic() {
+        let s = ClassifierSettings {
+            starts: vec![peel_sweep::classify::StartKind::FixedPoint],
+            ..ClassifierSettings::default()
+        };
+        let r = run_with(0.1, 1.77160053967e-4, 4.0, &s);
+        assert_eq!(r.class, Class::Periodic, "{r:?}");
+        let p = r.evidence.period.as_ref().unwrap();
+        assert!(p.accepted && p.crossings == 1, "{p:?}");
+        assert!((p.period - 2.6408e-3).abs() < 1e-7, "{p:?}");
+        let c = p.certificate.as_ref().unwrap();
+        let sp = c.spiral.as_ref().expect("accepted along its spiral");
+        let modulus = c.confirm_leading_modulus;
+        assert!((0.99999..1.0).contains(&modulus), "{c:?}");
+        assert!((sp.rate - modulus.ln() / p.period).abs() < 1e-9, "{sp:?}");
+        assert!(sp.predicted_log <= -(s.spiral_shrink.ln()), "{sp:?}");
+        let mismatch = (sp.observed_log / sp.predicted_log - 1.0).abs();
+        assert!(mismatch < s.spiral_rel, "{sp:?}");
+        assert!(r.t_transient < 600.0, "{}", r.t_transient);
+    }
 }
 
 /// The full run: the transient lasts past the spiral's end (≥ 250 s) and the attractor after

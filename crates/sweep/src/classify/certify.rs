@@ -35,6 +35,7 @@ use peel_solver::events::Direction;
 
 use super::ctx::Ctx;
 use super::section::Section;
+use super::spiral::Spiral;
 use crate::record::{CycleCertificate, PeriodEvidence};
 use crate::{Class, ClassifyError};
 
@@ -61,6 +62,14 @@ pub(super) enum Seeding {
     Scattered,
 }
 
+/// What one attempt, or one run over the candidates, gave.
+pub(super) enum Outcome {
+    Certified(Certified),
+    /// A certified stable cycle that the trajectory is still far from, to be followed.
+    Far(Box<Spiral>),
+    Nothing,
+}
+
 /// Newton's method from the near-repeats of `section` (at most `shoot_candidates` of them);
 /// the first certified cycle, if any. `t` is the trajectory's time.
 pub(super) fn run(
@@ -77,6 +86,20 @@ pub(super) fn run_seeded(
     t: f64,
     seeding: Seeding,
 ) -> Result<Option<Certified>, ClassifyError> {
+    Ok(match run_following(ctx, section, t, seeding)? {
+        Outcome::Certified(c) => Some(c),
+        Outcome::Far(_) | Outcome::Nothing => None,
+    })
+}
+
+/// [`run_seeded`], which also returns a stable cycle the trajectory is still far from (the
+/// first such), for the caller to follow (`spiral`).
+pub(super) fn run_following(
+    ctx: &mut Ctx<'_>,
+    section: &Section,
+    t: f64,
+    seeding: Seeding,
+) -> Result<Outcome, ClassifyError> {
     let s = ctx.s;
     let (candidates, tol) = match seeding {
         Seeding::Repeats => (
@@ -89,6 +112,7 @@ pub(super) fn run_seeded(
         ),
     };
     let mut tried: Vec<usize> = vec![];
+    let mut far = None;
     for (lag, d) in candidates {
         if tried.len() >= s.shoot_candidates {
             break;
@@ -98,11 +122,13 @@ pub(super) fn run_seeded(
             continue;
         }
         tried.push(lag);
-        if let Some(c) = attempt(ctx, section, (lag, d, tol), seeding, t)? {
-            return Ok(Some(c));
+        match attempt(ctx, section, (lag, d, tol), seeding, t)? {
+            Outcome::Certified(c) => return Ok(Outcome::Certified(c)),
+            Outcome::Far(sp) => far = far.or(Some(sp)),
+            Outcome::Nothing => {}
         }
     }
-    Ok(None)
+    Ok(far.map_or(Outcome::Nothing, Outcome::Far))
 }
 
 /// The section `v = V` upward and the residual's units: the section points' magnitudes.
@@ -222,7 +248,7 @@ fn attempt(
     (lag, seed_distance, tol): (usize, f64, f64),
     seeding: Seeding,
     t: f64,
-) -> Result<Option<Certified>, ClassifyError> {
+) -> Result<Outcome, ClassifyError> {
     let s = ctx.s;
     let (sec, scale) = geometry(ctx, section);
     let (seeds, durations) = match seeding {
@@ -236,7 +262,7 @@ fn attempt(
                 "At t = {t:.1} s the section nearly repeats every {lag} crossings (scaled \
                  distance {seed_distance:.1e}), but {why}."
             ));
-            return Ok(None);
+            return Ok(Outcome::Nothing);
         }
     };
     let f2 = s.shoot_rtol_factor * s.shoot_rtol_factor;
@@ -251,18 +277,25 @@ fn attempt(
             first.crossings,
             why_not.unwrap_or_default()
         ));
-        return Ok(None);
+        return Ok(Outcome::Nothing);
     };
     let (dist, largest) = approach(section, &second);
     let predicted = dist[0] * second.leading_modulus();
     let last = *dist.last().unwrap_or(&f64::INFINITY);
-    let receding = last > tol || (dist.len() == 2 && last > 2.0 * dist[0] + 0.1 * tol);
+    let growing = dist.len() == 2 && last > 2.0 * dist[0] + 0.1 * tol;
+    // Still far but not receding: the slow spiral of a cycle whose leading multiplier is
+    // close to the unit circle, followed by the caller (`spiral`) where the stage can.
+    let follow = why_not.is_none() && last > tol && !growing && s.spiral_shrink > 1.0;
+    let d: Vec<String> = dist.iter().map(|d| format!("{d:.1e}")).collect();
     let why_not = why_not.or_else(|| {
-        receding.then(|| {
-            let d: Vec<String> = dist.iter().map(|d| format!("{d:.1e}")).collect();
+        (last > tol || growing).then(|| {
             format!(
-                "the trajectory is not approaching it (median distances {}, largest \
-                 {largest:.1e})",
+                "the trajectory is {} (median distances {}, largest {largest:.1e})",
+                if follow {
+                    "still far from it"
+                } else {
+                    "not approaching it"
+                },
                 d.join(", ")
             )
         })
@@ -276,21 +309,33 @@ fn attempt(
         predicted,
         &why_not,
     );
-    if why_not.is_some() {
-        return Ok(None);
-    }
     let class = if second.crossings <= s.max_period {
         Class::Periodic
     } else {
         Class::LongPeriodic
     };
-    Ok(Some(Certified {
+    let certified = Certified {
         class,
         distinct: nd,
         period: second.period,
         exponents: second.exponents(),
         liouville_mismatch: second.floquet.liouville.mismatch,
-    }))
+    };
+    if why_not.is_none() {
+        return Ok(Outcome::Certified(certified));
+    }
+    let leading = second.multipliers.first().copied().unwrap_or((0.0, 0.0));
+    let spiral = match (follow, ctx.ev.period.clone()) {
+        (true, Some(ev)) => Spiral::new(
+            certified,
+            ev,
+            (second.points.clone(), leading, second.period),
+            section,
+            t,
+        ),
+        _ => None,
+    };
+    Ok(spiral.map_or(Outcome::Nothing, |sp| Outcome::Far(Box::new(sp))))
 }
 
 /// Distinct points among `pts` at scaled tolerance `tol`.
@@ -376,6 +421,7 @@ fn record(
             approach: dist.to_vec(),
             approach_predicted: predicted,
             approach_largest: largest,
+            spiral: None,
         }),
     });
 }

@@ -43,6 +43,7 @@ mod point;
 #[doc(hidden)]
 pub mod probe;
 mod section;
+mod spiral;
 mod stability;
 mod starts;
 mod student_t;

@@ -176,7 +176,23 @@ impl Section {
     /// The scaled distance of each of the last `n` points to the nearest of `cycle`'s
     /// section points `(α, ω, u, ·)`, oldest first.
     pub fn distances_to(&self, cycle: &[[f64; 4]], n: usize) -> Vec<f64> {
-        let sc = self.scales();
+        self.distances_in(cycle, n, &self.scales())
+    }
+
+    /// The largest of [`Section::distances_to`] over the last `n` points, in the units
+    /// `scale` (fixed by the caller, so that distances at two times compare).
+    pub fn largest_distance(&self, cycle: &[[f64; 4]], n: usize, scale: &[f64; 3]) -> f64 {
+        self.distances_in(cycle, n, scale)
+            .into_iter()
+            .fold(0.0, f64::max)
+    }
+
+    /// Points buffered.
+    pub fn len(&self) -> usize {
+        self.pts.len()
+    }
+
+    fn distances_in(&self, cycle: &[[f64; 4]], n: usize, sc: &[f64; 3]) -> Vec<f64> {
         let len = self.pts.len();
         (len.saturating_sub(n)..len)
             .map(|i| {

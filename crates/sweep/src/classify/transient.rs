@@ -10,9 +10,10 @@
 use peel_solver::events::{Direction, EventDetector};
 use peel_solver::{SolverError, StepOutcome, Stepper, TangentFlow, Task};
 
-use super::certify::{self, Certified};
+use super::certify::{self, Certified, Outcome, Seeding};
 use super::ctx::Ctx;
 use super::section::Section;
+use super::spiral::{Judgement, Spiral};
 use super::windows::Windows;
 use crate::record::TransientEvidence;
 use crate::ClassifyError;
@@ -96,7 +97,8 @@ fn follow<S: Stepper<4>>(
         2 * s.max_long_period + 8 + 2 * s.window_crossings,
         s.zero_one_max_points,
     );
-    solver.set_stop_time(t0 + s.t_transient_max)?;
+    let t_end = t0 + s.t_transient_max;
+    solver.set_stop_time(t_end)?;
     let v = ctx.model.params().velocity;
     let mut ev = EventDetector::new(move |y: &[f64; 4]| y[3] - v, Direction::Rising);
     ev.prime(&solver);
@@ -104,6 +106,7 @@ fn follow<S: Stepper<4>>(
     let mut trend = None;
     let mut at_fixed_point = None;
     let mut certified = None;
+    let mut spiral: Option<Spiral> = None;
     // The closest seed that Newton's method has failed from: a new attempt waits for one ten
     // times closer.
     let mut failed_from = f64::INFINITY;
@@ -118,8 +121,22 @@ fn follow<S: Stepper<4>>(
         if let Some(c) = ev.check(&solver) {
             section.push(c.t, &c.y);
             if windows.crossing(c.t, &c.y) {
+                if let Some(sp) = spiral.take() {
+                    match follow_spiral(ctx, sp, &section, c.t) {
+                        Ok(c) => {
+                            certified = Some(c);
+                            break;
+                        }
+                        Err(still) => spiral = still,
+                    }
+                }
                 trend = windows.trend_last(s.stationary_windows, s.drift_rel);
-                if trend.as_ref().is_some_and(|t| t.stationary) {
+                // A spiral being followed holds a stationary transient open until its
+                // judgement is due, if that is before the transient's end.
+                let held = spiral
+                    .as_ref()
+                    .is_some_and(|sp| sp.due(s.spiral_shrink) <= t_end);
+                if trend.as_ref().is_some_and(|t| t.stationary) && !held {
                     stationary_from = Some(windows.done.len() - s.stationary_windows);
                     break;
                 }
@@ -130,9 +147,15 @@ fn follow<S: Stepper<4>>(
                         .map(|r| r.1)
                         .fold(f64::INFINITY, f64::min);
                     if best < 0.1 * failed_from {
-                        certified = certify::run(ctx, &section, c.t)?;
-                        if certified.is_some() {
-                            break;
+                        match certify::run_following(ctx, &section, c.t, Seeding::Repeats)? {
+                            Outcome::Certified(c) => {
+                                certified = Some(c);
+                                break;
+                            }
+                            Outcome::Far(sp) => {
+                                spiral = spiral.or_else(|| announce(ctx, *sp, c.t));
+                            }
+                            Outcome::Nothing => {}
                         }
                         failed_from = best;
                     }
@@ -200,4 +223,51 @@ fn follow<S: Stepper<4>>(
         at_fixed_point: None,
         certified,
     })
+}
+
+/// Starts following a far cycle, saying so.
+fn announce(ctx: &mut Ctx<'_>, sp: Spiral, t: f64) -> Option<Spiral> {
+    let due = sp.due(ctx.s.spiral_shrink);
+    ctx.ev.say(format!(
+        "From t = {t:.1} s the trajectory's distance to that cycle is followed: its leading \
+         multiplier predicts a shrink by {} at t = {due:.1} s.",
+        ctx.s.spiral_shrink
+    ));
+    Some(sp)
+}
+
+/// The spiral's judgement at a window's end: the certified cycle if accepted, else the
+/// spiral unless rejected (which is said into the evidence).
+fn follow_spiral(
+    ctx: &mut Ctx<'_>,
+    sp: Spiral,
+    section: &Section,
+    t: f64,
+) -> Result<Certified, Option<Spiral>> {
+    let s = ctx.s;
+    let ev = match sp.judge(section, t, s.spiral_shrink, s.spiral_rel) {
+        Judgement::Wait => return Err(Some(sp)),
+        Judgement::Reject(why) => {
+            ctx.ev.say(format!(
+                "At t = {t:.1} s the followed cycle is not accepted: {why}."
+            ));
+            return Err(None);
+        }
+        Judgement::Accept(ev) => ev,
+    };
+    ctx.ev.say(format!(
+        "By t = {t:.1} s the trajectory's largest distance to the cycle over a turn of \
+         {} crossings fell from {:.2e} (t = {:.1} s) to {:.2e}: ln ratio {:.3}, where the \
+         leading multiplier's exponent {:.3e} 1/s predicts {:.3}; a stable cycle, approached \
+         along its slow spiral.",
+        ev.turn, ev.d0, ev.t0, ev.d, ev.observed_log, ev.rate, ev.predicted_log
+    ));
+    let mut period = sp.evidence;
+    period.accepted = true;
+    period.rejected_because = None;
+    if let Some(c) = period.certificate.as_mut() {
+        c.spiral = Some(ev);
+    }
+    ctx.ev.period = Some(period);
+    Ok(sp.certified)
 }

@@ -146,6 +146,26 @@ pub struct CycleCertificate {
     pub approach: Vec<f64>,
     pub approach_predicted: f64,
     pub approach_largest: f64,
+    /// Where the trajectory was still far from the cycle: its slow spiral onto it, followed
+    /// until the distance had shrunk as the leading multiplier predicts
+    /// (`classify::spiral`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spiral: Option<SpiralEvidence>,
+}
+
+/// A trajectory's approach to a certified cycle along its slow spiral: the largest scaled
+/// distance over one turn (`turn` crossings) at `t0` and at `t`, and the logarithm of their
+/// ratio observed and predicted from the leading multiplier's Floquet exponent `rate` (1/s).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct SpiralEvidence {
+    pub t0: f64,
+    pub d0: f64,
+    pub t: f64,
+    pub d: f64,
+    pub rate: f64,
+    pub observed_log: f64,
+    pub predicted_log: f64,
+    pub turn: usize,
 }
 
 /// One look of the sequential test at a horizon.

@@ -25,7 +25,8 @@ mod settings;
 
 pub use evidence::{
     ArrestEvidence, CycleCertificate, Evidence, ExponentEvidence, Indication, IndicatorEvidence,
-    Look, PeriodEvidence, RecheckEvidence, StabilityEvidence, TransientEvidence, Trend,
+    Look, PeriodEvidence, RecheckEvidence, SpiralEvidence, StabilityEvidence, TransientEvidence,
+    Trend,
 };
 pub use point::{Attractor, ExponentKind, PointError, PointResult, Seeds};
 pub use runs::{Fingerprint, StartKind};

@@ -127,6 +127,15 @@ pub struct ClassifierSettings {
     /// decide there when it holds.
     #[serde(skip_serializing_if = "unchanged::certify_early")]
     pub certify_early: bool,
+    /// A certified stable cycle the trajectory is still far from is followed
+    /// (`classify::spiral`) and accepted once its leading multiplier predicts a shrink of
+    /// the distance by `spiral_shrink` and the observed shrink's logarithm is within
+    /// `spiral_rel` of the predicted one; while it is followed, a stationary transient goes
+    /// on (up to `t_transient_max`). `spiral_shrink` = 0 turns this off.
+    #[serde(skip_serializing_if = "unchanged::spiral_shrink")]
+    pub spiral_shrink: f64,
+    #[serde(skip_serializing_if = "unchanged::spiral_rel")]
+    pub spiral_rel: f64,
 
     /// Non-trivial Lyapunov exponents computed (the zero is exact, on top of these).
     pub k: usize,
@@ -249,6 +258,8 @@ impl Default for ClassifierSettings {
             shoot_scatter_tol: 0.1,
             shoot_candidates: 3,
             certify_early: true,
+            spiral_shrink: 2.0,
+            spiral_rel: 0.1,
             k: 2,
             tangent_transient: 10.0,
             block_s: 10.0,
@@ -329,7 +340,7 @@ impl ClassifierSettings {
     /// A one-line description of the first field out of range, if any.
     pub fn invalid(&self) -> Option<String> {
         let pos = |x: f64| x.is_finite() && x > 0.0;
-        let checks: [(&str, bool); 22] = [
+        let checks: [(&str, bool); 24] = [
             (
                 "starts",
                 self.starts.iter().all(|&k| {
@@ -366,6 +377,11 @@ impl ClassifierSettings {
                 self.shoot_rtol_factor > 0.0 && self.shoot_rtol_factor <= 1.0,
             ),
             ("shoot_period_rel", pos(self.shoot_period_rel)),
+            (
+                "spiral_shrink",
+                self.spiral_shrink == 0.0 || self.spiral_shrink > 1.0,
+            ),
+            ("spiral_rel", pos(self.spiral_rel)),
             ("stationary_windows", self.stationary_windows >= 3),
             ("n_batches", self.n_batches >= 2),
             (
@@ -464,6 +480,14 @@ mod unchanged {
 
     pub(super) fn shoot_scatter_tol(x: &f64) -> bool {
         *x == ClassifierSettings::default().shoot_scatter_tol
+    }
+
+    pub(super) fn spiral_shrink(x: &f64) -> bool {
+        *x == ClassifierSettings::default().spiral_shrink
+    }
+
+    pub(super) fn spiral_rel(x: &f64) -> bool {
+        *x == ClassifierSettings::default().spiral_rel
     }
 
     pub(super) fn shoot_candidates(x: &usize) -> bool {
