@@ -123,11 +123,12 @@ fn follow<S: Stepper<4>>(
             if windows.crossing(c.t, &c.y) {
                 if let Some(sp) = spiral.take() {
                     match follow_spiral(ctx, sp, &section, c.t) {
-                        Ok(c) => {
+                        Followed::Accepted(c) => {
                             certified = Some(c);
                             break;
                         }
-                        Err(still) => spiral = still,
+                        Followed::Still(sp) => spiral = Some(*sp),
+                        Followed::Rejected => {}
                     }
                 }
                 trend = windows.trend_last(s.stationary_windows, s.drift_rel);
@@ -236,22 +237,23 @@ fn announce(ctx: &mut Ctx<'_>, sp: Spiral, t: f64) -> Option<Spiral> {
     Some(sp)
 }
 
-/// The spiral's judgement at a window's end: the certified cycle if accepted, else the
-/// spiral unless rejected (which is said into the evidence).
-fn follow_spiral(
-    ctx: &mut Ctx<'_>,
-    sp: Spiral,
-    section: &Section,
-    t: f64,
-) -> Result<Certified, Option<Spiral>> {
+/// A followed spiral after its judgement at a window's end.
+enum Followed {
+    Accepted(Certified),
+    Still(Box<Spiral>),
+    Rejected,
+}
+
+/// The spiral's judgement at a window's end (a rejection is said into the evidence).
+fn follow_spiral(ctx: &mut Ctx<'_>, sp: Spiral, section: &Section, t: f64) -> Followed {
     let s = ctx.s;
     let ev = match sp.judge(section, t, s.spiral_shrink, s.spiral_rel) {
-        Judgement::Wait => return Err(Some(sp)),
+        Judgement::Wait => return Followed::Still(Box::new(sp)),
         Judgement::Reject(why) => {
             ctx.ev.say(format!(
                 "At t = {t:.1} s the followed cycle is not accepted: {why}."
             ));
-            return Err(None);
+            return Followed::Rejected;
         }
         Judgement::Accept(ev) => ev,
     };
@@ -269,5 +271,5 @@ fn follow_spiral(
         c.spiral = Some(ev);
     }
     ctx.ev.period = Some(period);
-    Ok(sp.certified)
+    Followed::Accepted(sp.certified)
 }
