@@ -7,7 +7,10 @@
 //! measurement itself from there: the NDF with the exact zero and two more columns,
 //! tangent tolerance 100 rtol, growth cap 0.5, for `T` s.
 //!
-//! `cargo run --profile ci -p peel-lyapunov --example collapse -- [rtol] [T]`
+//! `cargo run --profile ci -p peel-lyapunov --example collapse -- [rtol] [T] [t0]`
+//!
+//! `t0` is the start time (default 0; the collapse happened at 1514.2751741260402 s, where
+//! the smallest step then allowed, `1e-14 · |t|`, was 1.5e-11 s; now 10 ε |t|).
 
 use peel_lyapunov::{spectrum, Integrator, Settings, ZeroMode};
 use peel_model::{Params, TapeModel};
@@ -24,22 +27,22 @@ const AT_COLLAPSE: [f64; 4] = [
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
     let num = |i: usize, d: f64| a.get(i).map_or(d, |s| s.parse().expect("a number"));
-    let (rtol, t_end) = (num(0, 1e-9), num(1, 5.0));
+    let (rtol, t_end, t0) = (num(0, 1e-9), num(1, 5.0), num(2, 0.0));
     let p = Params::new(0.042_169_650_342_9, 1e-4, 4.0).expect("parameters");
     let model = TapeModel::new(p).expect("model");
     let cfg = RodasConfig::default()
         .with_rtol(rtol)
         .with_atol(rtol * 1e-2)
         .with_max_steps(u64::MAX);
-    let mut r = Rodas::new(&model, cfg.clone(), 0.0, AT_COLLAPSE).expect("Rodas4");
-    r.set_stop_time(t_end).expect("stop");
+    let mut r = Rodas::new(&model, cfg.clone(), t0, AT_COLLAPSE).expect("Rodas4");
+    r.set_stop_time(t0 + t_end).expect("stop");
     report("Rodas4", &mut r, |s| s.step().map_err(|e| e.to_string()));
-    let mut b = Bdf::ndf(&model, cfg.common.clone(), 0.0, AT_COLLAPSE).expect("NDF");
-    b.set_stop_time(t_end).expect("stop");
+    let mut b = Bdf::ndf(&model, cfg.common.clone(), t0, AT_COLLAPSE).expect("NDF");
+    b.set_stop_time(t0 + t_end).expect("stop");
     report("NDF", &mut b, |s| s.step().map_err(|e| e.to_string()));
     let tcfg = cfg
         .clone()
-        .with_tangent_tol(100.0 * rtol, rtol)
+        .with_tangent_tol(100.0 * rtol, 100.0 * rtol)
         .with_tangent_growth_cap(Some(0.5));
     for integrator in [Integrator::Ndf, Integrator::Rosenbrock] {
         let settings = Settings {
@@ -54,7 +57,7 @@ fn main() {
             integrator,
             ..Settings::default()
         };
-        match spectrum(&model, &tcfg, 0.0, AT_COLLAPSE, &settings, None) {
+        match spectrum(&model, &tcfg, t0, AT_COLLAPSE, &settings, None) {
             Ok(sp) => println!(
                 "{integrator:?} with tangents: exponents {:?}, {} steps",
                 sp.exponents, sp.stats.n_accepted
@@ -69,6 +72,7 @@ fn report<S: StepView<4>>(
     s: &mut S,
     mut step: impl FnMut(&mut S) -> Result<StepOutcome, String>,
 ) {
+    let t0 = s.t();
     let (mut n, mut h_min, mut t_min, mut v_min) = (0u64, f64::INFINITY, 0.0, f64::INFINITY);
     let end = loop {
         match step(s) {
@@ -78,7 +82,7 @@ fn report<S: StepView<4>>(
         }
         n += 1;
         let h = s.t() - s.t_prev();
-        if s.t() > 1e-3 && h < h_min {
+        if s.t() > t0 + 1e-3 && h < h_min {
             (h_min, t_min) = (h, s.t());
         }
         v_min = v_min.min(s.y()[3]);

@@ -92,7 +92,13 @@ pub struct Common {
     /// Wanner I, Sect. II.4).
     pub h0: Option<f64>,
     /// Smallest step allowed, relative to `max(1, |t|)`: below it the integration fails with
-    /// [`SolverError::StepSizeTooSmall`].
+    /// [`SolverError::StepSizeTooSmall`]. The floor guards the time's rounding (a step must
+    /// move `t` by several units in its last place), not the accuracy, which the error test
+    /// guards: 10 ε, as RADAU5 stops when `0.1 |h| ≤ |t| · uround` (Hairer & Wanner II,
+    /// Sect. IV.8, the code's step-size test) and scipy's BDF at ten spacings of `t`. A
+    /// floor of 1e-14 |t| (45 ε) refused the NDF's order-1 starting step of 1.1e-11 s when
+    /// a measurement restarted at t = 1514 s in a slip at (4.22e-2, 1e-4, 4), though the
+    /// same start at t = 0 integrates through (`tests/restart.rs`).
     pub h_min_rel: f64,
     pub h_max: f64,
     /// Most step attempts over the solver's life.
@@ -108,7 +114,7 @@ impl Default for Common {
             tangent_atol: 1e-6,
             tangent_error_control: true,
             h0: None,
-            h_min_rel: 1e-14,
+            h_min_rel: 10.0 * f64::EPSILON,
             h_max: f64::INFINITY,
             max_steps: 1_000_000_000,
         }
