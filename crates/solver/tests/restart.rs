@@ -16,7 +16,7 @@ const AT_RESTART: [f64; 4] = [
     0.587_828_345_542_713_6,
     4.035_085_865_747_201,
 ];
-const T_RESTART: f64 = 1514.275_174_126_040_2;
+const T_RESTART: f64 = 1_514.275_174_126_040_2;
 
 fn model() -> TapeModel {
     TapeModel::new(Params::new(0.042_169_650_342_9, 1e-4, 4.0).unwrap()).unwrap()
