@@ -1,5 +1,6 @@
 //! The numbers the docs quote about committed results agree with the results:
-//! `peel report --check` on the repository's docs, and a stale block caught.
+//! `peel report --check` on the repository's docs, and a stale block caught. And every
+//! relative link of the docs resolves to a file of the repository.
 
 use std::fs;
 use std::path::Path;
@@ -264,4 +265,83 @@ fn lyapunov_and_history_read_one_run_s_files() {
     assert!(text.contains("-->0.0170<!--"), "{text}");
     let (ok, _, err) = run("<!-- report:history:run.csv:1600 --><!-- report:end -->\n");
     assert!(!ok && err.contains("no estimate at t = 1600 s"), "{err}");
+}
+
+/// The relative link targets of a Markdown text, `#anchor` removed, outside fenced code:
+/// every `](target)` whose target has no scheme (`https:`, `mailto:`) and is not an anchor
+/// alone.
+fn relative_links(text: &str) -> Vec<String> {
+    let mut out = vec![];
+    let mut fenced = false;
+    for line in text.lines() {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+            continue;
+        }
+        if fenced {
+            continue;
+        }
+        let mut rest = line;
+        while let Some(i) = rest.find("](") {
+            let after = &rest[i + 2..];
+            let Some(end) = after.find(')') else { break };
+            let target = after[..end].split_whitespace().next().unwrap_or("");
+            let path = target.split('#').next().unwrap_or("");
+            let scheme = path
+                .split_once(':')
+                .is_some_and(|(s, _)| !s.is_empty() && s.chars().all(|c| c.is_ascii_alphabetic()));
+            if !path.is_empty() && !scheme {
+                out.push(path.to_string());
+            }
+            rest = &after[end..];
+        }
+    }
+    out
+}
+
+/// The parser finds what a reader would click, and nothing in code.
+#[test]
+fn relative_links_are_found_outside_code_only() {
+    let text = "See [a](docs/a.md#x), [b](https://example.org), [c](#top) and \
+                [d](../e.png \"title\").\n```\n[f](nowhere.md)\n```\n[g](mailto:x@y.z)";
+    assert_eq!(relative_links(text), vec!["docs/a.md", "../e.png"]);
+}
+
+/// Every relative link in README.md, BENCHMARKS.md, docs/, REPRODUCTION.md and the Python
+/// and peer-benchmark READMEs names a file or directory that exists.
+#[test]
+fn every_relative_link_of_the_docs_resolves() {
+    let mut files: Vec<std::path::PathBuf> = [
+        "README.md",
+        "BENCHMARKS.md",
+        "results/paper/REPRODUCTION.md",
+        "python/README.md",
+        "bench/peers/README.md",
+    ]
+    .iter()
+    .map(|f| root().join(f))
+    .collect();
+    for e in fs::read_dir(root().join("docs")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "md") {
+            files.push(p);
+        }
+    }
+    let mut broken = vec![];
+    let mut checked = 0;
+    for f in &files {
+        let text = fs::read_to_string(f).unwrap();
+        for link in relative_links(&text) {
+            checked += 1;
+            if !f.parent().unwrap().join(&link).exists() {
+                broken.push(format!("{}: {link}", f.display()));
+            }
+        }
+    }
+    assert!(checked > 100, "only {checked} links found");
+    assert!(
+        broken.is_empty(),
+        "links that resolve to nothing:\n{}",
+        broken.join("\n")
+    );
 }
