@@ -49,10 +49,10 @@ CHECK_RTOLS = [1e-10, 1e-12, 1e-8]
 CHECK_LIMIT = 1e-6
 TOLS = [float(x) for x in os.environ.get("PEERS_TOLS", "1e-4,1e-6,1e-8,1e-10").split(",")]
 PEEL_TOLS = sorted(set(TOLS) | {10.0 ** -e for e in range(4, 11)}, reverse=True)
-# peel's own rows, each measured at every rtol of PEEL_TOLS: the default method (Rodas4) and
-# Rodas5P. Every other tool's ratios are given against both.
-PEEL_TOOLS = ["peel", "peel-rodas5p", "peel-bdf"]
-BASELINES = {"peel": "", "peel-rodas5p": "_r5p", "peel-bdf": "_bdf"}
+# peel's own rows, each measured at every rtol of PEEL_TOLS: the default integrator (the NDF,
+# tool `peel`), Rodas4 and Rodas5P. Every other tool's ratios are given against all three.
+PEEL_TOOLS = ["peel", "peel-rodas4", "peel-rodas5p"]
+BASELINES = {"peel": "", "peel-rodas5p": "_r5p", "peel-rodas4": "_r4"}
 RUST_PEERS = ["diffsol-bdf", "diffsol-trbdf2", "diffsol-esdirk34", "diffsol-bdf-peelrhs"]
 PY_PEERS = ["scipy-Radau-py", "scipy-BDF-py", "scipy-LSODA-py", "scipy-LSODA-numba", "numbalsoda-lsoda"]
 # A (point, tool, rtol) whose first run takes longer than this (wall s) is not repeated.
@@ -67,11 +67,11 @@ LYAP = {
     "atol": 1e-10,
     "ttol": 1e-6,
 }
-LYAP_FULL = ["peel", "peel-rodas5p", "peel-bdf", "diffsol-bdf", "diffsol-esdirk34", "numbalsoda-lsoda"]
+LYAP_FULL = ["peel", "peel-rodas4", "peel-rodas5p", "diffsol-bdf", "diffsol-esdirk34", "numbalsoda-lsoda"]
 LYAP_SHORT = ["scipy-LSODA-py", "scipy-BDF-py"]
 # Two tangent columns (λ1 and the flow's zero, both measured): the tools a physicist would
 # pick for a spectrum, compiled.
-LYAP2 = ["peel", "peel-bdf", "diffsol-bdf", "numbalsoda-lsoda"]
+LYAP2 = ["peel", "peel-rodas4", "diffsol-bdf", "numbalsoda-lsoda"]
 
 GROUPS = {
     "SciPy, pure-Python RHS": ["scipy-Radau-py", "scipy-BDF-py", "scipy-LSODA-py"],
@@ -158,9 +158,9 @@ def interp_loglog(xs, ys, x):
 def derive_ratios(wp):
     """Ratios to each of peel's baselines at equal accuracy: the baseline's (error, time) and
     (error, steps) points, sorted by error, interpolated in log-log at each other row's error.
-    Keys carry the baseline's suffix (BASELINES): `ratio_cpu` against Rodas4, `ratio_cpu_r5p`
-    against Rodas5P, `ratio_cpu_bdf` against the NDF. peel's other methods' rows get the
-    ratios against Rodas4."""
+    Keys carry the baseline's suffix (BASELINES): `ratio_cpu` against `peel` (the NDF, the
+    default integrator), `ratio_cpu_r5p` against Rodas5P, `ratio_cpu_r4` against Rodas4.
+    peel's other methods' rows get the ratios against the NDF."""
     for name in sorted({r["point"] for r in wp}):
         for base, sfx in BASELINES.items():
             pe = sorted((r for r in wp if r["point"] == name and r["tool"] == base and "err" in r),
@@ -200,7 +200,9 @@ def report_only():
     with open(os.path.join(OUT, "peers.md"), "w") as f:
         f.write(md_text)
     if not res.get("quick"):
-        report.write_benchmarks(os.path.join(ROOT, "BENCHMARKS.md"), md_text)
+        report.write_results(os.path.join(ROOT, "bench", "peers", "RESULTS.md"), md_text)
+        report.write_benchmarks(os.path.join(ROOT, "BENCHMARKS.md"),
+                                report.summary(res, GROUPS, TARGETS))
 
 
 def main():
@@ -248,10 +250,11 @@ def main():
     failures = []
     for name, p in points.items():
         scale = res["reference"][name]["scale"]
-        base = one_run(models, p, "peel", CHECK_RTOL, CHECK_T[name])
-        ref_check[name] = one_run(models, p, "peel", 1e-13, CHECK_T[name])
+        # Against Rodas4, whose rtol 1e-13 is a reference (the NDF's order is at most 5).
+        base = one_run(models, p, "peel-rodas4", CHECK_RTOL, CHECK_T[name])
+        ref_check[name] = one_run(models, p, "peel-rodas4", 1e-13, CHECK_T[name])
         rows = {}
-        for tool in ["peel-rodas5p", "peel-bdf"] + RUST_PEERS + PY_PEERS + ["scipy-Radau-numba"]:
+        for tool in ["peel", "peel-rodas5p"] + RUST_PEERS + PY_PEERS + ["scipy-Radau-numba"]:
             # The check is about the model: a tool whose method does not reach the limit at rtol
             # 1e-10 (low order, or a step-size failure) is retried at 1e-12, then 1e-8.
             tries = []
@@ -419,7 +422,7 @@ def main():
                       "wall": statistics.median(r["wall"] for r in ok),
                       "cpu": statistics.median(r["cpu"] for r in ok),
                       "cpu_all": [r["cpu"] for r in ok]})
-    for base, sfx in (("peel", ""), ("peel-bdf", "_bdf")):
+    for base, sfx in (("peel", ""), ("peel-rodas4", "_r4")):
         pl = next((r for r in lyap2 if r["tool"] == base and "cpu" in r), None)
         for row in lyap2:
             if pl and "cpu" in row and row["tool"] != base and not (sfx and row["tool"] in PEEL_TOOLS):
@@ -439,7 +442,9 @@ def main():
     with open(os.path.join(OUT, "peers.md"), "w") as f:
         f.write(md_text)
     if not QUICK:
-        report.write_benchmarks(os.path.join(ROOT, "BENCHMARKS.md"), md_text)
+        report.write_results(os.path.join(ROOT, "bench", "peers", "RESULTS.md"), md_text)
+        report.write_benchmarks(os.path.join(ROOT, "BENCHMARKS.md"),
+                                report.summary(res, GROUPS, TARGETS))
     log(f"done in {res['elapsed_s']:.0f} s; results in {OUT}/results.json and {OUT}/peers.md")
 
 

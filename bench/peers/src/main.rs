@@ -1,4 +1,5 @@
-//! The Rust side of the peer benchmark: peel's Rodas4 and diffsol's BDF, TR-BDF2 and
+//! The Rust side of the peer benchmark: peel's NDF (the default integrator, tool `peel`),
+//! Rodas4 and Rodas5P (`peel-rodas4`, `peel-rodas5p`) and diffsol's BDF, TR-BDF2 and
 //! ESDIRK34 on the tape model, state only and with k = 1 or 2 tangent columns (leading Lyapunov
 //! exponents). One measurement per process call; `python/run.py` interleaves the calls and
 //! collects the JSON each prints on stdout. Timing (wall and process CPU) is inside the call,
@@ -12,7 +13,7 @@
 //! peel-peers lyap <init.json> <tool> <t_transient> <t_measure> <tau> <n_blocks> [k]
 //! peel-peers diag <init.json> <point> <rtol> <span>  where peel's steps go (not timed)
 //! ```
-//! `tool`: `peel`, `diffsol-bdf`, `diffsol-trbdf2`, `diffsol-esdirk34`, and `diffsol-bdf-peelrhs`
+//! `tool`: `peel`, `peel-rodas4`, `peel-rodas5p`, `diffsol-bdf`, `diffsol-trbdf2`, `diffsol-esdirk34`, and `diffsol-bdf-peelrhs`
 //! (diffsol BDF on peel-model's right-hand side and Jacobian, to separate solver from model
 //! cost). Tolerances: `atol = rtol · 1e-2` for every component.
 
@@ -23,7 +24,7 @@ use cpu_time::ProcessTime;
 use model::Tape;
 use peel_lyapunov::{initial_tangents, spectrum, Integrator, Settings, ZeroMode};
 use peel_model::{Params, Problem, TapeModel};
-use peel_solver::{Bdf, Config, Method, Rodas};
+use peel_solver::{Bdf, Method, Rodas, RodasConfig};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::time::Instant;
@@ -84,15 +85,16 @@ const POINTS: [(&str, f64, f64, f64); 2] =
 const TRANSIENT: f64 = 20.0;
 const TRANSIENT_RTOL: f64 = 1e-8;
 
-fn peel_config(rtol: f64) -> Config {
-    Config::default().with_rtol(rtol).with_atol(rtol * 1e-2)
+fn peel_config(rtol: f64) -> RodasConfig {
+    RodasConfig::default().with_rtol(rtol).with_atol(rtol * 1e-2)
 }
 
-/// peel's method for a `peel…` tool name: `peel` is the default (Rodas4), `peel-rodas5p`
-/// Rodas5P; `None` for the other tools.
+/// peel's Rosenbrock method for a `peel…` tool name: `peel-rodas4` Rodas4, `peel-rodas5p`
+/// Rodas5P; `None` for `peel` itself, the default integrator (the NDF, as the classifier
+/// uses it), and for the other tools.
 fn peel_method(tool: &str) -> Option<Method> {
     match tool {
-        "peel" => Some(Method::Rodas4),
+        "peel-rodas4" => Some(Method::Rodas4),
         "peel-rodas5p" => Some(Method::Rodas5p),
         _ => None,
     }
@@ -237,7 +239,7 @@ fn run(init: &Init, tool: &str, name: &str, rtol: f64, span: f64) -> serde_json:
     let t1 = p.t0 + span;
     let atol = rtol * 1e-2;
     let ((y, work), wall, cpu) = match tool {
-        "peel" | "peel-rodas5p" => {
+        "peel-rodas4" | "peel-rodas5p" => {
             let model = p.peel_model();
             let cfg = peel_config(rtol).with_method(peel_method(tool).unwrap());
             timed(|| {
@@ -246,11 +248,11 @@ fn run(init: &Init, tool: &str, name: &str, rtol: f64, span: f64) -> serde_json:
                 (y.to_vec(), Work::of(s.stats()))
             })
         }
-        "peel-bdf" => {
+        "peel" => {
             let model = p.peel_model();
             let cfg = peel_config(rtol);
             timed(|| {
-                let mut s = Bdf::new(&model, cfg.clone(), p.t0, p.y0).unwrap();
+                let mut s = Bdf::ndf(&model, cfg.common.clone(), p.t0, p.y0).unwrap();
                 let y = s.integrate_to(t1).unwrap();
                 (y.to_vec(), Work::of(s.stats()))
             })
@@ -284,7 +286,7 @@ fn lyap(
     let p = point(init, "chaotic");
     let (rtol, atol, ttol) = (1e-8, 1e-10, 1e-6);
     let (res, wall, cpu) = match tool {
-        "peel" | "peel-rodas5p" | "peel-bdf" => {
+        "peel" | "peel-rodas4" | "peel-rodas5p" => {
             let model = p.peel_model();
             let (method, integrator) = match peel_method(tool) {
                 Some(m) => (m, Integrator::Rosenbrock),
@@ -436,7 +438,7 @@ fn diag(init: &Init, name: &str, rtol: f64, span: f64) -> serde_json::Value {
     for j in 0..6 {
         let n = 4u64 << j;
         let h = t_short / n as f64;
-        let cfg = Config::default().with_fixed_step(h);
+        let cfg = RodasConfig::default().with_fixed_step(h);
         let mut f = Rodas::new(&model, cfg, p.t0, p.y0).unwrap();
         let y = f.integrate_to(p.t0 + t_short).unwrap();
         let e = (0..4)
