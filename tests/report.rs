@@ -119,23 +119,12 @@ fn compare_names_the_points_that_differ_and_the_cost_ratio() {
         p["stats"]["n_accepted"] = (2 * n).into();
     }
     write("b", &b);
-    let doc = root_dir.join("doc.md");
-    fs::write(
-        &doc,
+    let (ok, text, err) = report_on(
+        &root_dir,
         "<!-- report:compare:a:b -->\n<!-- report:end -->\n\n\
          <!-- report:attractors:a -->\n<!-- report:end -->\n",
-    )
-    .unwrap();
-    let o = cmd(&[
-        "report",
-        "--results",
-        root_dir.to_str().unwrap(),
-        doc.to_str().unwrap(),
-    ])
-    .output()
-    .unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = fs::read_to_string(&doc).unwrap();
+    );
+    assert!(ok, "{err}");
     assert!(
         text.contains("| (I, m, V) | a | b | steps a | steps b |"),
         "{text}"

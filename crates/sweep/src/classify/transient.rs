@@ -153,9 +153,11 @@ fn follow<S: Stepper<4>>(
                                 certified = Some(c);
                                 break;
                             }
-                            Outcome::Far(sp) => {
-                                spiral = spiral.or_else(|| announce(ctx, *sp, c.t));
+                            Outcome::Far(sp) if spiral.is_none() => {
+                                announce(ctx, &sp, c.t);
+                                spiral = Some(*sp);
                             }
+                            Outcome::Far(_) => {}
                             Outcome::Nothing => {}
                         }
                         failed_from = best;
@@ -226,15 +228,14 @@ fn follow<S: Stepper<4>>(
     })
 }
 
-/// Starts following a far cycle, saying so.
-fn announce(ctx: &mut Ctx<'_>, sp: Spiral, t: f64) -> Option<Spiral> {
+/// Says that a far cycle is followed from `t`.
+fn announce(ctx: &mut Ctx<'_>, sp: &Spiral, t: f64) {
     let due = sp.due(ctx.s.spiral_shrink);
     ctx.ev.say(format!(
         "From t = {t:.1} s the trajectory's distance to that cycle is followed: its leading \
          multiplier predicts a shrink by {} at t = {due:.1} s.",
         ctx.s.spiral_shrink
     ));
-    Some(sp)
 }
 
 /// A followed spiral after its judgement at a window's end.
