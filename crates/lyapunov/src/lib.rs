@@ -71,6 +71,6 @@ pub use floquet::{floquet, Floquet, FloquetLiouville};
 pub use flow_defect::FlowDefect;
 pub use kaplan_yorke::kaplan_yorke;
 pub use marks::Mark;
-pub use shooting::{shoot, CoordinateSection, Cycle, ShootingSettings};
+pub use shooting::{seed_condition, shoot, CoordinateSection, Cycle, ShootingSettings};
 pub use spectrum::{spectrum, Integrator, Progress, Settings};
 pub use tracker::{initial_tangents, Blocks, Tracker};

@@ -11,7 +11,7 @@
 //! through a Hopf bifurcation: Baer, Erneux & Rinzel, SIAM J. Appl. Math. 49 (1989) 55), so a
 //! smaller noise, a tighter tolerance, leaves later.
 
-use peel_lyapunov::{shoot, CoordinateSection, ShootingSettings};
+use peel_lyapunov::{seed_condition, shoot, CoordinateSection, ShootingSettings};
 use peel_model::{Params, TapeModel};
 use peel_solver::events::{Direction, EventDetector};
 use peel_solver::{Problem, Rodas, RodasConfig, StepOutcome};
@@ -149,4 +149,40 @@ fn the_solved_cycle_lengthens_as_the_tolerance_tightens() {
     assert!(mu.iter().all(|&m| (0.1..0.3).contains(&m)), "{mu:?}");
     assert!(t[0] < t[1] && t[1] < t[2], "periods {t:?}");
     assert!((t[2] - t[0]) / t[0] > 1e-4, "periods {t:?}");
+}
+
+/// Interior shooting nodes in the exit (one wherever `∫ max(0, Re λ) dt` reaches 3, in the
+/// segment whose two runs land apart) do not tame it, they expose it: Newton's matrix, well
+/// conditioned with one node per crossing (measured 2.8e2 at rtol 1e-9), becomes singular as
+/// computed (1.5e15 with 7 nodes). A transverse change of size ε·e^{-G} at a node after the
+/// Hopf point, G the growth still to come, moves the exit by a time shift of size ε, which
+/// the crossing map from the last node projects out: the cycle's phase at the exit is
+/// determined only to the local errors times e^G (docs/long-cycle.md).
+#[test]
+fn interior_nodes_in_the_exit_make_the_shooting_system_singular() {
+    let model = model();
+    let (points, durations, scale) = golden();
+    let sec = CoordinateSection {
+        index: 3,
+        value: 4.0,
+        direction: Direction::Rising,
+    };
+    let rtol = 1e-9;
+    let c = cfg(rtol).with_tangent_tol(rtol, rtol * 1e-2);
+    let at = |max_growth: f64| {
+        let settings = ShootingSettings {
+            tol: 1e-3 * rtol.sqrt(),
+            max_growth,
+            ..ShootingSettings::default()
+        };
+        seed_condition(&model, &c, &sec, &points, &durations, &scale, &settings).unwrap()
+    };
+    let (plain_nodes, plain) = at(f64::INFINITY);
+    let (nodes, split) = at(3.0);
+    println!("condition {plain:.2e} without nodes, {split:.2e} with {nodes}");
+    assert_eq!(plain_nodes, 0);
+    assert!(
+        nodes > 0 && plain < 1e4 && split > 1e12,
+        "{plain:e} {split:e}"
+    );
 }

@@ -216,3 +216,51 @@ fn multiple_shooting_recovers_the_tapes_long_cycle() {
     );
     assert!(c.is_stable(1e-3));
 }
+
+/// Interior nodes (forced into every segment, one wherever `∫ max(0, Re λ) dt` reaches 0.2,
+/// in the unstable part of the cycle, |x| < 1) change the unknowns but not the cycle: the
+/// same period to 1e-10 (Amore, Boyd & Fernández, as above), the same multiplier, a
+/// converged residual.
+#[test]
+fn interior_nodes_give_the_same_cycle() {
+    let p = VanDerPolMu::default();
+    let (seeds, d) = crossings(&p, [0.0, 0.3], 0.0, 1);
+    let settings = ShootingSettings {
+        max_growth: 0.2,
+        split_mismatch: Some(0.0),
+        ..ShootingSettings::default()
+    };
+    let c = shoot(
+        &p,
+        &cfg(1e-12),
+        &SECTION,
+        &seeds,
+        &d,
+        &[1.0, 1.0],
+        &settings,
+    )
+    .unwrap();
+    let plain = shoot(
+        &p,
+        &cfg(1e-12),
+        &SECTION,
+        &seeds,
+        &d,
+        &[1.0, 1.0],
+        &ShootingSettings::default(),
+    )
+    .unwrap();
+    println!("nodes {}, residuals {:?}", c.interior_nodes, c.residuals);
+    assert!(c.interior_nodes >= 3, "{}", c.interior_nodes);
+    assert_eq!(plain.interior_nodes, 0);
+    assert!(c.converged, "{:?}", c.residuals);
+    assert_eq!((c.crossings, c.points.len(), c.durations.len()), (1, 1, 1));
+    assert!(
+        (c.period - 6.663_286_859_323_13).abs() < 1e-10,
+        "T = {:.15}",
+        c.period
+    );
+    assert!((c.durations[0] - c.period).abs() < 1e-12);
+    let (mu, _) = c.multipliers[0];
+    assert!((mu / plain.multipliers[0].0 - 1.0).abs() < 1e-7, "{mu:e}");
+}

@@ -27,6 +27,12 @@
 //! the same system solved matrix-free). A step that does not reduce the residual is halved
 //! (at most [`ShootingSettings::max_halvings`] times).
 //!
+//! A segment may also be split at interior nodes (`nodes.rs`, opt-in through
+//! [`ShootingSettings::max_growth`]): fixed-time segments whose end states are full
+//! `N`-vector unknowns, with `R_j = φ_{τ_j}(x_j) − x_{j+1}` and the flow Jacobian `M_j` as
+//! their block (`system.rs`). [`seed_condition`] gives the condition number of the system a
+//! layout makes.
+//!
 //! The converged cycle's certificate ([`Cycle`]):
 //! - the residual `max_j |R_j|/scale` and its history (quadratic fall, then the floor that the
 //!   integration's own error sets);
@@ -40,7 +46,9 @@
 //! - `mismatch`: how far the tangent run's end lies from the located crossing, per segment
 //!   (the two runs take different steps), the residual's own noise floor.
 
+mod nodes;
 mod segment;
+mod system;
 
 use peel_solver::events::Direction;
 use peel_solver::{JacobianDerivative, RodasConfig, Stats};
@@ -49,7 +57,9 @@ use serde::{Deserialize, Serialize};
 use crate::floquet::analyse;
 use crate::monodromy::Monodromy;
 use crate::{Floquet, LyapunovError};
-use segment::{crosses, segment, SegmentMap};
+use nodes::{cuts, Track};
+use segment::{crosses, SegmentMap};
+use system::{condition, maps, newton_step, residual, End, Layout};
 
 /// The section `y_index = value`, crossed in `direction`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,6 +81,29 @@ pub struct ShootingSettings {
     /// `t_min`) to reach its crossings.
     pub time_factor: f64,
     pub t_min: f64,
+    /// In a segment whose two runs land further apart than `split_mismatch`, an interior
+    /// node wherever `∫ max(0, max Re λ(J)) dt` since the last reaches this (`nodes.rs`),
+    /// e.g. 3 for a modal gain of at most e³ ≈ 20 per piece. Infinite (the default): no
+    /// interior nodes, one node per crossing. Off by default because on the one cycle
+    /// that needs it, the delayed Hopf exit, the nodes make Newton's matrix singular as
+    /// computed (docs/long-cycle.md).
+    #[serde(default = "default_max_growth")]
+    pub max_growth: f64,
+    /// A segment's runs must land further apart than this for nodes to be put in it; `None`
+    /// for `tol`.
+    #[serde(default)]
+    pub split_mismatch: Option<f64>,
+    /// At most this many interior nodes per seed segment.
+    #[serde(default = "default_max_nodes")]
+    pub max_nodes: usize,
+}
+
+fn default_max_growth() -> f64 {
+    f64::INFINITY
+}
+
+fn default_max_nodes() -> usize {
+    200
 }
 
 impl Default for ShootingSettings {
@@ -81,6 +114,9 @@ impl Default for ShootingSettings {
             max_halvings: 6,
             time_factor: 4.0,
             t_min: 1.0,
+            max_growth: default_max_growth(),
+            split_mismatch: None,
+            max_nodes: default_max_nodes(),
         }
     }
 }
@@ -105,6 +141,9 @@ pub struct Cycle<const N: usize> {
     /// off the section's coordinate (along it the distance is the located crossing's time
     /// error times the speed across the section, not an error of the orbit).
     pub mismatch: f64,
+    /// Interior nodes added where a segment amplified its own errors beyond
+    /// Newton's tolerance (`nodes.rs`); 0 for one node per crossing.
+    pub interior_nodes: usize,
     pub stats: Stats,
 }
 
@@ -157,84 +196,6 @@ impl<const N: usize> Cycle<N> {
     }
 }
 
-/// The segments' maps at `xs`, each over `per[j]` crossings.
-fn maps<P: JacobianDerivative<N>, const N: usize>(
-    problem: &P,
-    cfg: &RodasConfig,
-    section: &CoordinateSection,
-    xs: &[[f64; N]],
-    per: &[usize],
-    t_max: &[f64],
-    stats: &mut Stats,
-) -> Result<Vec<SegmentMap<N>>, LyapunovError> {
-    let mut out = Vec::with_capacity(xs.len());
-    for ((x, &q), &tm) in xs.iter().zip(per).zip(t_max) {
-        let s = segment(problem, cfg, section, *x, q, tm)?;
-        *stats += s.stats;
-        out.push(s);
-    }
-    Ok(out)
-}
-
-/// `max_j |R_j| / scale` (module docs).
-fn residual<const N: usize>(
-    xs: &[[f64; N]],
-    segs: &[SegmentMap<N>],
-    k: usize,
-    scale: &[f64; N],
-) -> f64 {
-    let m = xs.len();
-    let mut r = 0.0f64;
-    for j in 0..m {
-        let next = &xs[(j + 1) % m];
-        for i in (0..N).filter(|&i| i != k) {
-            r = r.max((segs[j].landing[i] - next[i]).abs() / scale[i]);
-        }
-    }
-    r
-}
-
-/// Newton's step for the block-cyclic system, in scaled coordinates, or `None` when the
-/// system is singular as computed.
-fn newton_step<const N: usize>(
-    xs: &[[f64; N]],
-    segs: &[SegmentMap<N>],
-    k: usize,
-    scale: &[f64; N],
-) -> Option<Vec<[f64; N]>> {
-    use faer::linalg::solvers::Solve;
-    let m = xs.len();
-    let free: Vec<usize> = (0..N).filter(|&i| i != k).collect();
-    let d = free.len();
-    let n = m * d;
-    let mut a = faer::Mat::<f64>::zeros(n, n);
-    let mut b = faer::Mat::<f64>::zeros(n, 1);
-    for j in 0..m {
-        let dp = segs[j].section_jacobian(k);
-        let next = (j + 1) % m;
-        for (r, &i) in free.iter().enumerate() {
-            let row = j * d + r;
-            for (c, &l) in free.iter().enumerate() {
-                a[(row, j * d + c)] += dp[i][l] * scale[l] / scale[i];
-            }
-            a[(row, next * d + r)] -= 1.0;
-            b[(row, 0)] = -(segs[j].landing[i] - xs[next][i]) / scale[i];
-        }
-    }
-    let x = a.partial_piv_lu().solve(&b);
-    let mut out = vec![[0.0; N]; m];
-    for (j, o) in out.iter_mut().enumerate() {
-        for (r, &i) in free.iter().enumerate() {
-            let v = x[(j * d + r, 0)];
-            if !v.is_finite() {
-                return None;
-            }
-            o[i] = v * scale[i];
-        }
-    }
-    Some(out)
-}
-
 /// The least lag `q | m` at which the points repeat within `tol` (scaled).
 fn least_lag<const N: usize>(xs: &[[f64; N]], scale: &[f64; N], tol: f64) -> usize {
     let m = xs.len();
@@ -255,14 +216,15 @@ fn mat_mul<const N: usize>(a: &[[f64; N]; N], b: &[[f64; N]; N]) -> [[f64; N]; N
 
 /// The certificate of the cycle through `xs` (module docs), one period of `q` segments.
 fn certify<const N: usize>(
+    layout: &Layout,
     segs: &[SegmentMap<N>],
-    k: usize,
     tangent_rtol: f64,
 ) -> Result<(Vec<(f64, f64)>, Floquet), LyapunovError> {
+    let k = layout.k;
     let id: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|j| (i == j) as u8 as f64));
     let (mut dp, mut mono) = (id, id);
-    for s in segs {
-        dp = mat_mul(&s.section_jacobian(k), &dp);
+    for (j, s) in segs.iter().enumerate() {
+        dp = mat_mul(&layout.jacobian(j, s), &dp);
         mono = mat_mul(&s.m, &mono);
     }
     let free: Vec<usize> = (0..N).filter(|&i| i != k).collect();
@@ -301,6 +263,100 @@ pub fn shoot<P: JacobianDerivative<N>, const N: usize>(
     settings: &ShootingSettings,
 ) -> Result<Cycle<N>, LyapunovError> {
     let k = section.index;
+    let mut stats = Stats::default();
+    let (layout, mut xs, mut segs) = start(
+        problem, cfg, section, seeds, durations, scale, settings, &mut stats,
+    )?;
+    let on_section = |xs: &[[f64; N]]| {
+        (0..xs.len()).all(|j| !layout.on_section(j) || crosses(problem, section, &xs[j]))
+    };
+    let mut r = residual(&layout, &xs, &segs, scale);
+    let mut residuals = vec![r];
+    for _ in 0..settings.max_iterations {
+        if r <= settings.tol {
+            break;
+        }
+        let Some(dx) = newton_step(&layout, &xs, &segs, scale) else {
+            break;
+        };
+        let mut lambda = 1.0;
+        let mut taken = None;
+        for _ in 0..=settings.max_halvings {
+            let trial: Vec<[f64; N]> = xs
+                .iter()
+                .zip(&dx)
+                .map(|(x, d)| std::array::from_fn(|i| x[i] + lambda * d[i]))
+                .collect();
+            if on_section(&trial) {
+                if let Ok(ts) = maps(problem, cfg, section, &layout, &trial, &mut stats, None) {
+                    let rt = residual(&layout, &trial, &ts, scale);
+                    if rt < r {
+                        taken = Some((trial, ts, rt));
+                        break;
+                    }
+                }
+            }
+            lambda *= 0.5;
+        }
+        let Some((trial, ts, rt)) = taken else {
+            break;
+        };
+        (xs, segs, r) = (trial, ts, rt);
+        residuals.push(r);
+    }
+    let converged = r <= settings.tol;
+    // The crossings, and the time from each to the next over the segments between them.
+    let sec: Vec<usize> = (0..xs.len()).filter(|&j| layout.on_section(j)).collect();
+    let points: Vec<[f64; N]> = sec.iter().map(|&j| xs[j]).collect();
+    let q = least_lag(&points, scale, 1e3 * settings.tol.max(r));
+    let upto = sec.get(q).copied().unwrap_or(xs.len());
+    let durations: Vec<f64> = (0..q)
+        .map(|c| {
+            let end = sec.get(c + 1).copied().unwrap_or(xs.len());
+            segs[sec[c]..end].iter().map(|s| s.duration).sum()
+        })
+        .collect();
+    let (mult, floquet) = certify(&layout, &segs[..upto], cfg.common.tangent_rtol)?;
+    let mismatch = segs
+        .iter()
+        .flat_map(|s| {
+            (0..N)
+                .filter(move |&i| i != k)
+                .map(move |i| s.mismatch[i] / scale[i])
+        })
+        .fold(0.0, f64::max);
+    Ok(Cycle {
+        converged,
+        residuals,
+        crossings: q,
+        period: floquet.period,
+        points: points[..q].to_vec(),
+        durations,
+        multipliers: mult,
+        floquet,
+        mismatch,
+        interior_nodes: layout.interior_nodes(),
+        stats,
+    })
+}
+
+/// A layout, its nodes and their segments' maps.
+type Start<const N: usize> = (Layout, Vec<[f64; N]>, Vec<SegmentMap<N>>);
+
+/// The seeds checked and put on the section, the layout (with interior nodes where
+/// [`ShootingSettings::max_growth`] asks for them) and its segments' maps.
+#[allow(clippy::too_many_arguments)]
+fn start<P: JacobianDerivative<N>, const N: usize>(
+    problem: &P,
+    cfg: &RodasConfig,
+    section: &CoordinateSection,
+    seeds: &[[f64; N]],
+    durations: &[f64],
+    scale: &[f64; N],
+    settings: &ShootingSettings,
+    stats: &mut Stats,
+) -> Result<Start<N>, LyapunovError> {
+    let k = section.index;
     if seeds.is_empty() || seeds.len() != durations.len() || k >= N {
         return Err(LyapunovError::InvalidSettings {
             field: "seeds",
@@ -322,68 +378,98 @@ pub fn shoot<P: JacobianDerivative<N>, const N: usize>(
             reason: "a seed does not cross the section in the wanted direction".into(),
         });
     }
-    let per = vec![1; xs.len()];
-    let t_max: Vec<f64> = durations
-        .iter()
-        .map(|d| (settings.time_factor * d).max(settings.t_min))
-        .collect();
-    let mut stats = Stats::default();
-    let mut segs = maps(problem, cfg, section, &xs, &per, &t_max, &mut stats)?;
-    let mut r = residual(&xs, &segs, k, scale);
-    let mut residuals = vec![r];
-    for _ in 0..settings.max_iterations {
-        if r <= settings.tol {
-            break;
-        }
-        let Some(dx) = newton_step(&xs, &segs, k, scale) else {
-            break;
-        };
-        let mut lambda = 1.0;
-        let mut taken = None;
-        for _ in 0..=settings.max_halvings {
-            let trial: Vec<[f64; N]> = xs
-                .iter()
-                .zip(&dx)
-                .map(|(x, d)| std::array::from_fn(|i| x[i] + lambda * d[i]))
-                .collect();
-            if trial.iter().all(|x| crosses(problem, section, x)) {
-                if let Ok(ts) = maps(problem, cfg, section, &trial, &per, &t_max, &mut stats) {
-                    let rt = residual(&trial, &ts, k, scale);
-                    if rt < r {
-                        taken = Some((trial, ts, rt));
-                        break;
-                    }
-                }
-            }
-            lambda *= 0.5;
-        }
-        let Some((trial, ts, rt)) = taken else {
-            break;
-        };
-        (xs, segs, r) = (trial, ts, rt);
-        residuals.push(r);
+    let layout = Layout {
+        ends: durations
+            .iter()
+            .map(|d| End::Crossing {
+                t_max: (settings.time_factor * d).max(settings.t_min),
+            })
+            .collect(),
+        k,
+    };
+    if !settings.max_growth.is_finite() {
+        let segs = maps(problem, cfg, section, &layout, &xs, stats, None)?;
+        return Ok((layout, xs, segs));
     }
-    let converged = r <= settings.tol;
-    let q = least_lag(&xs, scale, 1e3 * settings.tol.max(r));
-    let (mult, floquet) = certify(&segs[..q], k, cfg.common.tangent_rtol)?;
-    let mismatch = segs
-        .iter()
-        .flat_map(|s| {
-            (0..N)
-                .filter(move |&i| i != k)
-                .map(move |i| s.mismatch[i] / scale[i])
-        })
-        .fold(0.0, f64::max);
-    Ok(Cycle {
-        converged,
-        residuals,
-        crossings: q,
-        period: floquet.period,
-        points: xs[..q].to_vec(),
-        durations: segs[..q].iter().map(|s| s.duration).collect(),
-        multipliers: mult,
-        floquet,
-        mismatch,
+    let mut tracks = vec![Track::default(); xs.len()];
+    let segs = maps(
+        problem,
+        cfg,
+        section,
+        &layout,
+        &xs,
         stats,
-    })
+        Some(&mut tracks),
+    )?;
+    match split(problem, &layout, &xs, &segs, &tracks, scale, settings) {
+        Some((layout, xs)) => {
+            let segs = maps(problem, cfg, section, &layout, &xs, stats, None)?;
+            Ok((layout, xs, segs))
+        }
+        None => Ok((layout, xs, segs)),
+    }
+}
+
+/// The interior nodes and the 2-norm condition number of Newton's first matrix for the
+/// seeds, as [`shoot`] would set them up: how well the shooting system determines its
+/// unknowns (`examples/shoot_nodes.rs`, docs/long-cycle.md).
+pub fn seed_condition<P: JacobianDerivative<N>, const N: usize>(
+    problem: &P,
+    cfg: &RodasConfig,
+    section: &CoordinateSection,
+    seeds: &[[f64; N]],
+    durations: &[f64],
+    scale: &[f64; N],
+    settings: &ShootingSettings,
+) -> Result<(usize, f64), LyapunovError> {
+    let mut stats = Stats::default();
+    let (layout, xs, segs) = start(
+        problem, cfg, section, seeds, durations, scale, settings, &mut stats,
+    )?;
+    Ok((
+        layout.interior_nodes(),
+        condition(&layout, &xs, &segs, scale),
+    ))
+}
+
+/// The layout with interior nodes in each seed segment whose two runs land further apart
+/// than Newton's tolerance (`nodes.rs`), and the nodes' states from the tangent runs;
+/// `None` where no segment needs one.
+fn split<P: JacobianDerivative<N>, const N: usize>(
+    problem: &P,
+    layout: &Layout,
+    xs: &[[f64; N]],
+    segs: &[SegmentMap<N>],
+    tracks: &[Track<N>],
+    scale: &[f64; N],
+    settings: &ShootingSettings,
+) -> Option<(Layout, Vec<[f64; N]>)> {
+    let k = layout.k;
+    let rate = |y: &[f64; N]| {
+        let mut jac = [[0.0; N]; N];
+        problem.jacobian_inplace(y, &mut jac).ok()?;
+        let ev = faer::Mat::<f64>::from_fn(N, N, |i, j| jac[i][j])
+            .eigenvalues()
+            .ok()?;
+        Some(ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max))
+    };
+    let (mut ends, mut nodes) = (Vec::new(), Vec::new());
+    let mut any = false;
+    for (((end, x), seg), tr) in layout.ends.iter().zip(xs).zip(segs).zip(tracks) {
+        nodes.push(*x);
+        let off = (0..N)
+            .filter(|&i| i != k)
+            .any(|i| seg.mismatch[i] / scale[i] > settings.split_mismatch.unwrap_or(settings.tol));
+        if off {
+            let mut t = 0.0;
+            for c in cuts(tr, rate, settings.max_growth, settings.max_nodes) {
+                ends.push(End::Time(tr.t[c] - t));
+                nodes.push(tr.y[c]);
+                t = tr.t[c];
+                any = true;
+            }
+        }
+        ends.push(*end);
+    }
+    any.then_some((Layout { ends, k }, nodes))
 }

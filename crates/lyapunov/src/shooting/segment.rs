@@ -16,9 +16,10 @@
 //! whose row `k` vanishes; a perturbation of the start keeps `y_k = c`, so column `k` is not
 //! used either.
 
-use peel_solver::events::Direction;
+use peel_solver::events::{Crossing, Direction, EventDetector};
 use peel_solver::{JacobianDerivative, Problem, Rodas, RodasConfig, Stats, StepOutcome};
 
+use super::nodes::Track;
 use super::CoordinateSection;
 use crate::monodromy::section_crossings;
 use crate::{trace, LyapunovError};
@@ -58,7 +59,8 @@ impl<const N: usize> SegmentMap<N> {
 }
 
 /// The map from `x` (with `x[k] = c`) over `crossings` crossings of the section, within
-/// `t_max`.
+/// `t_max`; with `track`, the run's accepted steps up to the landing are recorded in it
+/// (`nodes.rs`), which changes nothing in the run.
 pub(crate) fn segment<P: JacobianDerivative<N>, const N: usize>(
     problem: &P,
     cfg: &RodasConfig,
@@ -66,52 +68,138 @@ pub(crate) fn segment<P: JacobianDerivative<N>, const N: usize>(
     x: [f64; N],
     crossings: usize,
     t_max: f64,
+    track: Option<&mut Track<N>>,
 ) -> Result<SegmentMap<N>, LyapunovError> {
     let (k, c) = (section.index, section.value);
     let g = move |y: &[f64; N]| y[k] - c;
     let mut s = Rodas::new(problem, cfg.clone(), 0.0, x)?;
     s.set_stop_time(t_max)?;
-    let found = section_crossings(&mut s, g, section.direction, crossings)?
-        .ok_or(LyapunovError::NoCrossing { t: 0.0, t_max })?;
+    let found = match track {
+        None => section_crossings(&mut s, g, section.direction, crossings)?,
+        Some(tr) => recorded_crossings(&mut s, g, section.direction, crossings, tr)?,
+    }
+    .ok_or(LyapunovError::NoCrossing { t: 0.0, t_max })?;
     let end = found[crossings - 1];
     let mut stats = *s.stats();
+    let run = tangent_run(problem, cfg, x, end.t)?;
+    stats += run.stats;
+    Ok(SegmentMap {
+        duration: end.t,
+        landing: end.y,
+        m: run.m,
+        f_start: run.f_start,
+        f_end: rhs_at(problem, end.t, &end.y)?,
+        trace_integral: run.trace_integral,
+        mismatch: std::array::from_fn(|i| (run.y[i] - end.y[i]).abs()),
+        stats,
+    })
+}
+
+/// The flow map over the fixed time `duration` from `x` (an interior node, `nodes.rs`):
+/// one run with the tangents, whose end is the landing (no crossing to locate, so no
+/// mismatch).
+pub(crate) fn timed<P: JacobianDerivative<N>, const N: usize>(
+    problem: &P,
+    cfg: &RodasConfig,
+    x: [f64; N],
+    duration: f64,
+) -> Result<SegmentMap<N>, LyapunovError> {
+    let run = tangent_run(problem, cfg, x, duration)?;
+    Ok(SegmentMap {
+        duration,
+        landing: run.y,
+        m: run.m,
+        f_start: run.f_start,
+        f_end: rhs_at(problem, duration, &run.y)?,
+        trace_integral: run.trace_integral,
+        mismatch: [0.0; N],
+        stats: run.stats,
+    })
+}
+
+/// What a run with the tangent columns gives at its end.
+struct TangentRun<const N: usize> {
+    y: [f64; N],
+    m: [[f64; N]; N],
+    f_start: [f64; N],
+    trace_integral: f64,
+    stats: Stats,
+}
+
+/// `section_crossings` with every accepted step before the last crossing recorded.
+fn recorded_crossings<P: Problem<N>, G: Fn(&[f64; N]) -> f64, const N: usize>(
+    s: &mut Rodas<'_, P, N>,
+    g: G,
+    direction: Direction,
+    n: usize,
+    track: &mut Track<N>,
+) -> Result<Option<Vec<Crossing<N>>>, LyapunovError> {
+    let mut ev = EventDetector::new(g, direction);
+    ev.prime(s);
+    track.push(s.t(), *s.y());
+    let mut found = Vec::with_capacity(n);
+    while found.len() < n {
+        let out = s.step()?;
+        if let Some(c) = ev.check(s) {
+            found.push(c);
+        }
+        if found.len() < n {
+            track.push(s.t(), *s.y());
+        }
+        if out == StepOutcome::ReachedStop && found.len() < n {
+            return Ok(None);
+        }
+    }
+    Ok(Some(found))
+}
+
+/// From `x` at time 0 to exactly `t_end`, the tangents from the identity, inside the error
+/// control.
+fn tangent_run<P: JacobianDerivative<N>, const N: usize>(
+    problem: &P,
+    cfg: &RodasConfig,
+    x: [f64; N],
+    t_end: f64,
+) -> Result<TangentRun<N>, LyapunovError> {
     let mut m = Rodas::new(problem, cfg.clone(), 0.0, x)?;
     let f_start = *m.dy();
     let id: Vec<[f64; N]> = (0..N)
         .map(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }))
         .collect();
     m.set_tangents(&id)?;
-    m.set_stop_time(end.t)?;
+    m.set_stop_time(t_end)?;
     let mut trace_integral = 0.0;
-    while m.step()? != StepOutcome::ReachedStop {
+    loop {
+        let out = m.step()?;
         trace_integral += trace::over_last_step(&m)?;
-    }
-    trace_integral += trace::over_last_step(&m)?;
-    stats += *m.stats();
-    let cols = m.tangents();
-    let mut mat = [[0.0; N]; N];
-    for (i, row) in mat.iter_mut().enumerate() {
-        for (j, v) in row.iter_mut().enumerate() {
-            *v = cols[j][i];
+        if out == StepOutcome::ReachedStop {
+            break;
         }
     }
-    let mut f_end = [0.0; N];
-    problem
-        .rhs_inplace(&end.y, &mut f_end)
-        .map_err(|_| peel_solver::SolverError::OutOfDomain {
-            t: end.t,
-            y: end.y.to_vec(),
-        })?;
-    Ok(SegmentMap {
-        duration: end.t,
-        landing: end.y,
-        m: mat,
+    Ok(TangentRun {
+        y: *m.y(),
+        m: jacobian_of(m.tangents()),
         f_start,
-        f_end,
         trace_integral,
-        mismatch: std::array::from_fn(|i| (m.y()[i] - end.y[i]).abs()),
-        stats,
+        stats: *m.stats(),
     })
+}
+
+/// The row-major matrix whose columns are `cols`.
+fn jacobian_of<const N: usize>(cols: &[[f64; N]]) -> [[f64; N]; N] {
+    std::array::from_fn(|i| std::array::from_fn(|j| cols[j][i]))
+}
+
+fn rhs_at<P: Problem<N>, const N: usize>(
+    problem: &P,
+    t: f64,
+    y: &[f64; N],
+) -> Result<[f64; N], LyapunovError> {
+    let mut f = [0.0; N];
+    problem
+        .rhs_inplace(y, &mut f)
+        .map_err(|_| peel_solver::SolverError::OutOfDomain { t, y: y.to_vec() })?;
+    Ok(f)
 }
 
 /// Whether the section is crossed in the wanted direction by the flow at `y`.
