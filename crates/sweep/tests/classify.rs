@@ -230,6 +230,43 @@ mod slow {
         assert!(mismatch < s.spiral_rel, "{sp:?}");
         assert!(r.t_transient < 600.0, "{}", r.t_transient);
     }
+
+    /// (1.33e-2, 1e-4, 4) on the V = 4 plane, a long cycle with the delayed Hopf exit of
+    /// docs/long-cycle.md: the trajectory's best near-repeat is at lag 40, from which
+    /// Newton's residual does not converge (1.8e-2 after 3 iterations); the cycle has 41
+    /// crossings, T = 0.27391 s (Rodas4's trajectory seeds the same cycle: 0.27386 s at
+    /// rtol 1e-9, 0.27391 s at 1e-10, `examples/shoot_tape`), and is certified from the
+    /// next lag up. Before the neighbouring lags were tried the point ended `undecided`
+    /// (results/overnight-v4 at 0bd25d3). About 90 s of CPU.
+    #[test]
+    #[ignore = "slow: about 90 s of CPU; run by `just test-slow`"]
+    fn slow_long_cycle_one_crossing_past_its_best_repeat_is_certified() {
+        let s = ClassifierSettings {
+            starts: vec![peel_sweep::classify::StartKind::FixedPoint],
+            ..ClassifierSettings::default()
+        };
+        let r = run_with(1.33352143216e-2, 1e-4, 4.0, &s);
+        assert_eq!(r.class, Class::LongPeriodic, "{r:?}");
+        let p = r.evidence.period.as_ref().unwrap();
+        assert!(p.accepted && p.crossings == 41, "{p:?}");
+        assert!((p.period - 0.27391).abs() < 2e-4, "{p:?}");
+        let c = p.certificate.as_ref().expect("a Newton certificate");
+        assert!(
+            c.confirm_crossings == 41 && c.confirm_residual <= s.shoot_tol,
+            "{c:?}"
+        );
+        let chain = &r.evidence.chain;
+        let failed = chain
+            .iter()
+            .position(|l| l.contains("every 40 crossings") && l.contains("did not converge"));
+        let found = chain
+            .iter()
+            .position(|l| l.contains("every 41 crossings") && l.contains("converges"));
+        assert!(
+            matches!((failed, found), (Some(a), Some(b)) if a < b),
+            "{chain:#?}"
+        );
+    }
 }
 
 /// The full run: the transient lasts past the spiral's end (≥ 250 s) and the attractor after

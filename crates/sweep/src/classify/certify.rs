@@ -111,9 +111,12 @@ pub(super) fn run_following(
             s.shoot_scatter_tol,
         ),
     };
+    // Each with whether it is a neighbour of a candidate that diverged (which has none).
+    let mut queue: std::collections::VecDeque<(usize, f64, bool)> =
+        candidates.into_iter().map(|(p, d)| (p, d, false)).collect();
     let mut tried: Vec<usize> = vec![];
     let mut far = None;
-    for (lag, d) in candidates {
+    while let Some((lag, d, neighbour)) = queue.pop_front() {
         if tried.len() >= s.shoot_candidates {
             break;
         }
@@ -123,9 +126,28 @@ pub(super) fn run_following(
         }
         tried.push(lag);
         match attempt(ctx, section, (lag, d, tol), seeding, t)? {
-            Outcome::Certified(c) => return Ok(Outcome::Certified(c)),
-            Outcome::Far(sp) => far = far.or(Some(sp)),
-            Outcome::Nothing => {}
+            Attempt::Done(Outcome::Certified(c)) => return Ok(Outcome::Certified(c)),
+            Attempt::Done(Outcome::Far(sp)) => far = far.or(Some(sp)),
+            Attempt::Done(Outcome::Nothing) => {}
+            Attempt::Diverged if !neighbour => {
+                // Seeds one crossing off the cycle's count: where an orbit grazes the
+                // section, whether a crossing is counted is set by the trajectory's error,
+                // and a seed that drops or adds one has no cycle near it. The next lag up
+                // and down are tried next, before the other candidates.
+                for nb in [lag.saturating_sub(1), lag + 1] {
+                    if nb == 0 || nb > s.max_long_period || tried.contains(&nb) {
+                        continue;
+                    }
+                    let dist = match seeding {
+                        Seeding::Repeats => section.repeat_distance(nb),
+                        Seeding::Scattered => section.scattered_distance(nb, s.max_long_period),
+                    };
+                    if let Some(dn) = dist {
+                        queue.push_front((nb, dn, true));
+                    }
+                }
+            }
+            Attempt::Diverged => {}
         }
     }
     Ok(far.map_or(Outcome::Nothing, Outcome::Far))
@@ -145,6 +167,27 @@ fn geometry(ctx: &Ctx<'_>, section: &Section) -> (CoordinateSection, [f64; 4]) {
     )
 }
 
+/// Why a solve gave no stable cycle; `diverged` when Newton's residual did not converge.
+struct Failed {
+    why: String,
+    diverged: bool,
+}
+
+impl Failed {
+    fn diverged(why: String) -> Self {
+        Failed {
+            why,
+            diverged: true,
+        }
+    }
+    fn other(why: String) -> Self {
+        Failed {
+            why,
+            diverged: false,
+        }
+    }
+}
+
 fn solve(
     ctx: &mut Ctx<'_>,
     factor: f64,
@@ -152,7 +195,7 @@ fn solve(
     durations: &[f64],
     sec: &CoordinateSection,
     scale: &[f64; 4],
-) -> Result<Cycle<4>, String> {
+) -> Result<Cycle<4>, Failed> {
     let s = ctx.s;
     let rtol = s.rtol * factor;
     let cfg = ctx
@@ -165,24 +208,27 @@ fn solve(
         tol: s.shoot_tol,
         ..ShootingSettings::default()
     };
-    let c = shoot(ctx.model, &cfg, sec, seeds, durations, scale, &settings)
-        .map_err(|e| format!("Newton's method failed at rtol {rtol:.0e}: {e}"))?;
+    let c =
+        shoot(ctx.model, &cfg, sec, seeds, durations, scale, &settings).map_err(|e| Failed {
+            why: format!("Newton's method failed at rtol {rtol:.0e}: {e}"),
+            diverged: false,
+        })?;
     ctx.stats += c.stats;
     if !c.converged {
-        return Err(format!(
+        return Err(Failed::diverged(format!(
             "Newton's method did not converge at rtol {rtol:.0e} (residual {:.2e} after {} \
              iterations, wanted {:.0e})",
             c.residuals.last().copied().unwrap_or(f64::NAN),
             c.residuals.len() - 1,
             s.shoot_tol
-        ));
+        )));
     }
     if !c.is_stable(0.0) {
-        return Err(format!(
+        return Err(Failed::other(format!(
             "the cycle of {} crossings is not stable as computed (leading multiplier {:.6})",
             c.crossings,
             c.leading_modulus(),
-        ));
+        )));
     }
     Ok(c)
 }
@@ -241,6 +287,13 @@ fn disagreement(
     }
 }
 
+/// What one seed gave: an outcome, or Newton's method not converging from it at the first
+/// tolerance.
+enum Attempt {
+    Done(Outcome),
+    Diverged,
+}
+
 /// One seed `(lag, seed_distance, tol)`: `tol` bounds the trajectory's median distance.
 fn attempt(
     ctx: &mut Ctx<'_>,
@@ -248,7 +301,7 @@ fn attempt(
     (lag, seed_distance, tol): (usize, f64, f64),
     seeding: Seeding,
     t: f64,
-) -> Result<Outcome, ClassifyError> {
+) -> Result<Attempt, ClassifyError> {
     let s = ctx.s;
     let (sec, scale) = geometry(ctx, section);
     let (seeds, durations) = match seeding {
@@ -257,18 +310,22 @@ fn attempt(
     };
     let first = match solve(ctx, s.shoot_rtol_factor, &seeds, &durations, &sec, &scale) {
         Ok(c) => c,
-        Err(why) => {
+        Err(Failed { why, diverged }) => {
             ctx.ev.say(format!(
                 "At t = {t:.1} s the section nearly repeats every {lag} crossings (scaled \
                  distance {seed_distance:.1e}), but {why}."
             ));
-            return Ok(Outcome::Nothing);
+            return Ok(if diverged {
+                Attempt::Diverged
+            } else {
+                Attempt::Done(Outcome::Nothing)
+            });
         }
     };
     let f2 = s.shoot_rtol_factor * s.shoot_rtol_factor;
     let confirm = solve(ctx, f2, &first.points, &first.durations, &sec, &scale);
     let why_not = match &confirm {
-        Err(why) => Some(why.clone()),
+        Err(f) => Some(f.why.clone()),
         Ok(c) => disagreement(&first, c, s),
     };
     let Ok(second) = confirm else {
@@ -277,7 +334,7 @@ fn attempt(
             first.crossings,
             why_not.unwrap_or_default()
         ));
-        return Ok(Outcome::Nothing);
+        return Ok(Attempt::Done(Outcome::Nothing));
     };
     let (dist, largest) = approach(section, &second);
     let predicted = dist[0] * second.leading_modulus();
@@ -322,7 +379,7 @@ fn attempt(
         liouville_mismatch: second.floquet.liouville.mismatch,
     };
     if why_not.is_none() {
-        return Ok(Outcome::Certified(certified));
+        return Ok(Attempt::Done(Outcome::Certified(certified)));
     }
     let leading = second.multipliers.first().copied().unwrap_or((0.0, 0.0));
     let spiral = match (follow, ctx.ev.period.clone()) {
@@ -335,7 +392,9 @@ fn attempt(
         ),
         _ => None,
     };
-    Ok(spiral.map_or(Outcome::Nothing, |sp| Outcome::Far(Box::new(sp))))
+    Ok(Attempt::Done(
+        spiral.map_or(Outcome::Nothing, |sp| Outcome::Far(Box::new(sp))),
+    ))
 }
 
 /// Distinct points among `pts` at scaled tolerance `tol`.

@@ -93,15 +93,23 @@ impl Section {
         let sc = self.scales();
         (1..=max_p)
             .filter(|&p| n >= p + p.max(8))
-            .map(|p| {
-                let d = (n - p.max(8)..n)
-                    .flat_map(|i| (0..3).map(move |c| (i, c)))
-                    .map(|(i, c)| (self.pts[i][c] - self.pts[i - p][c]).abs() / sc[c])
-                    .fold(0.0, f64::max);
-                (p, d)
-            })
+            .map(|p| (p, self.lag_distance(p, &sc)))
             .filter(|&(_, d)| d <= tol)
             .collect()
+    }
+
+    /// [`Section::near_repeats`]' distance at lag `p`; `None` when too few points are
+    /// buffered.
+    pub fn repeat_distance(&self, p: usize) -> Option<f64> {
+        (p >= 1 && self.pts.len() >= p + p.max(8)).then(|| self.lag_distance(p, &self.scales()))
+    }
+
+    fn lag_distance(&self, p: usize, sc: &[f64; 3]) -> f64 {
+        let n = self.pts.len();
+        (n - p.max(8)..n)
+            .flat_map(|i| (0..3).map(move |c| (i, c)))
+            .map(|(i, c)| (self.pts[i][c] - self.pts[i - p][c]).abs() / sc[c])
+            .fold(0.0, f64::max)
     }
 
     /// Lags `p ≤ max_p` at which the section repeats in the median: the median over the last
@@ -115,22 +123,32 @@ impl Section {
         let sc = self.scales();
         let mut out: Vec<(usize, f64)> = (1..=max_p)
             .filter(|&p| n >= p + max_p)
-            .map(|p| {
-                let mut d: Vec<f64> = (n - max_p..n)
-                    .map(|i| {
-                        (0..3)
-                            .map(|c| (self.pts[i][c] - self.pts[i - p][c]).abs() / sc[c])
-                            .fold(0.0, f64::max)
-                    })
-                    .collect();
-                d.sort_by(f64::total_cmp);
-                (p, d[d.len() / 2])
-            })
+            .map(|p| (p, self.median_distance(p, max_p, &sc)))
             .filter(|&(_, d)| d <= tol)
             .collect();
         let best = out.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
         out.retain(|r| r.1 <= 10.0 * best);
         out
+    }
+
+    /// [`Section::scattered_repeats`]' distance at lag `p` over the last `max_p` points;
+    /// `None` when too few points are buffered.
+    pub fn scattered_distance(&self, p: usize, max_p: usize) -> Option<f64> {
+        (p >= 1 && max_p >= 1 && self.pts.len() >= p + max_p)
+            .then(|| self.median_distance(p, max_p, &self.scales()))
+    }
+
+    fn median_distance(&self, p: usize, max_p: usize, sc: &[f64; 3]) -> f64 {
+        let n = self.pts.len();
+        let mut d: Vec<f64> = (n - max_p..n)
+            .map(|i| {
+                (0..3)
+                    .map(|c| (self.pts[i][c] - self.pts[i - p][c]).abs() / sc[c])
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        d.sort_by(f64::total_cmp);
+        d[d.len() / 2]
     }
 
     /// Like [`Section::last_period`], but the `p` consecutive crossings among the buffered
