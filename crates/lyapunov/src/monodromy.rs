@@ -24,20 +24,31 @@ pub(crate) struct Monodromy<const N: usize> {
 }
 
 /// The first `n` crossings of `g(y) = 0` in `direction` as `s` steps on; `None` if its stop
-/// time comes first.
-pub(crate) fn section_crossings<P: Problem<N>, G: Fn(&[f64; N]) -> f64, const N: usize>(
+/// time comes first. `seen` is shown the start and every accepted step before the `n`-th
+/// crossing's (it cannot change the run).
+pub(crate) fn section_crossings<
+    P: Problem<N>,
+    G: Fn(&[f64; N]) -> f64,
+    S: FnMut(f64, &[f64; N]),
+    const N: usize,
+>(
     s: &mut Rodas<'_, P, N>,
     g: G,
     direction: Direction,
     n: usize,
+    mut seen: S,
 ) -> Result<Option<Vec<Crossing<N>>>, SolverError> {
     let mut ev = EventDetector::new(g, direction);
     ev.prime(s);
+    seen(s.t(), s.y());
     let mut found = Vec::with_capacity(n);
     while found.len() < n {
         let out = s.step()?;
         if let Some(c) = ev.check(s) {
             found.push(c);
+        }
+        if found.len() < n {
+            seen(s.t(), s.y());
         }
         if out == StepOutcome::ReachedStop && found.len() < n {
             return Ok(None);
@@ -71,7 +82,7 @@ pub(crate) fn monodromy<
     }
     let mut s = Rodas::new(problem, cfg.clone(), t0, y0)?;
     s.set_stop_time(t0 + t_max)?;
-    let found = section_crossings(&mut s, g, direction, crossings + 1)?
+    let found = section_crossings(&mut s, g, direction, crossings + 1, |_, _| {})?
         .ok_or(LyapunovError::NoCrossing { t: t0, t_max })?;
     let start = found[0];
     let period = found[crossings].t - start.t;

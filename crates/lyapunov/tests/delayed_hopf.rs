@@ -35,6 +35,15 @@ fn golden() -> (Vec<[f64; 4]>, Vec<f64>, [f64; 4]) {
     (points, durations, scale)
 }
 
+/// The section v = V upward.
+fn section() -> CoordinateSection {
+    CoordinateSection {
+        index: 3,
+        value: 4.0,
+        direction: Direction::Rising,
+    }
+}
+
 fn model() -> TapeModel {
     TapeModel::new(Params::new(1e-2, 1e-4, 4.0).unwrap()).unwrap()
 }
@@ -126,11 +135,7 @@ fn the_long_slip_lasts_longer_by_ln10_over_re_lambda_per_decade_of_tolerance() {
 fn the_solved_cycle_lengthens_as_the_tolerance_tightens() {
     let model = model();
     let (points, durations, scale) = golden();
-    let sec = CoordinateSection {
-        index: 3,
-        value: 4.0,
-        direction: Direction::Rising,
-    };
+    let sec = section();
     let cycles: Vec<_> = [1e-9, 1e-10, 1e-12]
         .iter()
         .map(|&rtol| {
@@ -162,11 +167,7 @@ fn the_solved_cycle_lengthens_as_the_tolerance_tightens() {
 fn interior_nodes_in_the_exit_make_the_shooting_system_singular() {
     let model = model();
     let (points, durations, scale) = golden();
-    let sec = CoordinateSection {
-        index: 3,
-        value: 4.0,
-        direction: Direction::Rising,
-    };
+    let sec = section();
     let rtol = 1e-9;
     let c = cfg(rtol).with_tangent_tol(rtol, rtol * 1e-2);
     let at = |max_growth: f64| {

@@ -16,7 +16,7 @@
 //! whose row `k` vanishes; a perturbation of the start keeps `y_k = c`, so column `k` is not
 //! used either.
 
-use peel_solver::events::{Crossing, Direction, EventDetector};
+use peel_solver::events::Direction;
 use peel_solver::{JacobianDerivative, Problem, Rodas, RodasConfig, Stats, StepOutcome};
 
 use super::nodes::Track;
@@ -74,11 +74,14 @@ pub(crate) fn segment<P: JacobianDerivative<N>, const N: usize>(
     let g = move |y: &[f64; N]| y[k] - c;
     let mut s = Rodas::new(problem, cfg.clone(), 0.0, x)?;
     s.set_stop_time(t_max)?;
-    let found = match track {
-        None => section_crossings(&mut s, g, section.direction, crossings)?,
-        Some(tr) => recorded_crossings(&mut s, g, section.direction, crossings, tr)?,
-    }
-    .ok_or(LyapunovError::NoCrossing { t: 0.0, t_max })?;
+    let mut track = track;
+    let seen = |t: f64, y: &[f64; N]| {
+        if let Some(tr) = track.as_deref_mut() {
+            tr.push(t, *y);
+        }
+    };
+    let found = section_crossings(&mut s, g, section.direction, crossings, seen)?
+        .ok_or(LyapunovError::NoCrossing { t: 0.0, t_max })?;
     let end = found[crossings - 1];
     let mut stats = *s.stats();
     let run = tangent_run(problem, cfg, x, end.t)?;
@@ -124,33 +127,6 @@ struct TangentRun<const N: usize> {
     f_start: [f64; N],
     trace_integral: f64,
     stats: Stats,
-}
-
-/// `section_crossings` with every accepted step before the last crossing recorded.
-fn recorded_crossings<P: Problem<N>, G: Fn(&[f64; N]) -> f64, const N: usize>(
-    s: &mut Rodas<'_, P, N>,
-    g: G,
-    direction: Direction,
-    n: usize,
-    track: &mut Track<N>,
-) -> Result<Option<Vec<Crossing<N>>>, LyapunovError> {
-    let mut ev = EventDetector::new(g, direction);
-    ev.prime(s);
-    track.push(s.t(), *s.y());
-    let mut found = Vec::with_capacity(n);
-    while found.len() < n {
-        let out = s.step()?;
-        if let Some(c) = ev.check(s) {
-            found.push(c);
-        }
-        if found.len() < n {
-            track.push(s.t(), *s.y());
-        }
-        if out == StepOutcome::ReachedStop && found.len() < n {
-            return Ok(None);
-        }
-    }
-    Ok(Some(found))
 }
 
 /// From `x` at time 0 to exactly `t_end`, the tangents from the identity, inside the error

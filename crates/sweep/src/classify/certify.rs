@@ -208,11 +208,8 @@ fn solve(
         tol: s.shoot_tol,
         ..ShootingSettings::default()
     };
-    let c =
-        shoot(ctx.model, &cfg, sec, seeds, durations, scale, &settings).map_err(|e| Failed {
-            why: format!("Newton's method failed at rtol {rtol:.0e}: {e}"),
-            diverged: false,
-        })?;
+    let c = shoot(ctx.model, &cfg, sec, seeds, durations, scale, &settings)
+        .map_err(|e| Failed::other(format!("Newton's method failed at rtol {rtol:.0e}: {e}")))?;
     ctx.stats += c.stats;
     if !c.converged {
         return Err(Failed::diverged(format!(
